@@ -1,36 +1,144 @@
 #include "estimator/map/ikd_node.hpp"
 
 #include <algorithm>
+#include <array>
 #include <functional>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace emvlio::map::detail {
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-Node* build_range(Point* first, Point* last, const Point& lo, const Point& hi, NodePool& pool) {
-  if (first == last) return nullptr;
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
+// Moves the points with coordinate < value on axis to the front; returns the end of them.
+// Branch-free Lomuto partition: the comparison only moves the write position, so random
+// coordinates cost no mispredicted branch (std::partition's branch is a coin flip here).
+Point* partition_below(Point* first, Point* last, int axis, float value) {
+  Point* store = first;
+  for (Point* p = first; p != last; ++p) {
+    const Point v = *p;
+    const bool below = v[axis] < value;
+    *p = *store;
+    *store = v;
+    store += below;
+  }
+  return store;
+}
+
+// Puts the k-th smallest coordinate on axis at first + k, smaller-or-equal ones before it and
+// greater-or-equal ones after (as std::nth_element). Quickselect with a median-of-3 pivot over
+// partition_below; std::nth_element finishes small or tie-heavy ranges.
+void select_kth(Point* first, Point* last, std::ptrdiff_t k, int axis) {
+  auto less = [axis](const Point& a, const Point& b) { return a[axis] < b[axis]; };
+  for (int round = 0; last - first > 8 && round < 64; ++round) {
+    const float a = first->coeff(axis), b = first[(last - first) / 2][axis], c = last[-1][axis];
+    const float pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
+    Point* below = partition_below(first, last, axis, pivot);  // [first, below) < pivot
+    const std::ptrdiff_t n_below = below - first;
+    if (k < n_below) {
+      last = below;
+      continue;
+    }
+    if (n_below > 0) {
+      k -= n_below;
+      first = below;
+      continue;
+    }
+    // Nothing below: the pivot is the minimum. Its ties go to the front and are done.
+    Point* above = first;
+    for (Point* p = first; p != last; ++p)
+      if (!((*p)[axis] > pivot)) std::iter_swap(p, above++);
+    if (k < above - first) return;
+    k -= above - first;
+    first = above;
+  }
+  std::nth_element(first, first + k, last, less);
+}
+
+// Accepts a split leaving `left` of the n - 1 other points on the left when neither side
+// exceeds 60 % of them (plus one, so that tiny subtrees can split at a voxel face).
+bool acceptable(std::ptrdiff_t left, std::ptrdiff_t n) {
+  const double limit = 0.6 * static_cast<double>(n - 1) + 1.0;
+  return static_cast<double>(std::max(left, n - 1 - left)) <= limit;
+}
+
+// Splits [first, last) at the median on axis: returns the node's element, with [first, node)
+// <= split <= (node, last). With a voxel, the plane then moves to the lower (or upper) face of
+// the median's voxel if balance allows (returns nullptr if neither face does).
+Point* split_range(Point* first, Point* last, int axis, float voxel, float& split) {
   Point* mid = first + (last - first) / 2;
-  std::nth_element(first, mid, last,
-                   [axis](const Point& a, const Point& b) { return a[axis] < b[axis]; });
+  select_kth(first, last, mid - first, axis);
+  split = (*mid)[axis];
+  if (voxel <= 0.f) return mid;
+  const std::ptrdiff_t n = last - first;
+  // Lower face: move the left part's points at or above it next to the median. (min():
+  // rounding must never put the median itself below its plane.)
+  const float lower = std::min(std::floor(split / voxel) * voxel, split);
+  Point* p = partition_below(first, mid, axis, lower);
+  if (acceptable(p - first, n)) {
+    split = lower;
+    return p;  // [first, p) < lower <= [p, last)
+  }
+  // Upper face: move the right part's points below it next to the median; the last of them
+  // (or the median) is the node.
+  const float upper = std::floor(split / voxel) * voxel + voxel;
+  if (!(upper > split)) return nullptr;
+  Point* q = partition_below(mid + 1, last, axis, upper);
+  if (acceptable(q - 1 - first, n)) {
+    split = upper;
+    return q - 1;  // [first, q - 1) < upper <= [q, last)
+  }
+  return nullptr;
+}
+
+// The axes by decreasing extent of the points themselves (not of the parent's cell: a wall
+// can fill a long cell but only one slab of voxels on its axis).
+std::array<int, 3> axes_by_extent(const Point* first, const Point* last) {
+  Point lo = *first, hi = *first;
+  for (const Point* p = first; p != last; ++p) {
+    lo = lo.cwiseMin(*p);
+    hi = hi.cwiseMax(*p);
+  }
+  const Point e = hi - lo;
+  std::array<int, 3> axes{0, 1, 2};
+  std::sort(axes.begin(), axes.end(), [&](int a, int b) { return e[a] > e[b]; });
+  return axes;
+}
+
+// The widest axis whose median voxel face splits in balance; if none does (a wall across a
+// ground, ...), the widest axis at the median's own coordinate: balance comes first.
+Node* build_range(Point* first, Point* last, NodePool& pool, float voxel) {
+  if (first == last) return nullptr;
+  const std::array<int, 3> axes = axes_by_extent(first, last);
+  float split = 0.f;
+  int axis = axes[0];
+  Point* mid = nullptr;
+  for (int i = 0; i < (voxel > 0.f ? 3 : 1) && !mid; ++i)
+    mid = split_range(first, last, axis = axes[static_cast<std::size_t>(i)], voxel, split);
+  if (!mid) {
+    axis = axes[0];
+    mid = split_range(first, last, axis, 0.f, split);
+  }
   Node* n = pool.allocate();
   *n = Node{};
   n->point = *mid;
-  n->axis = static_cast<std::uint8_t>(axis);
-  // Children's extents are bounded by the parent's split at the median (cheaper than a
-  // fresh bounding box per level, and good enough to choose the next axis).
-  Point left_hi = hi, right_lo = lo;
-  left_hi[axis] = (*mid)[axis];
-  right_lo[axis] = (*mid)[axis];
-  n->left = build_range(first, mid, lo, left_hi, pool);
-  n->right = build_range(mid + 1, last, right_lo, hi, pool);
+  n->axis = static_cast<std::uint32_t>(axis);
+  n->split = split;
+  n->left = build_range(first, mid, pool, voxel);
+  n->right = build_range(mid + 1, last, pool, voxel);
   pull_up(n);
   return n;
 }
 }  // namespace
+
+void check_finite(const PointVector& points, const char* what) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite())
+      throw std::invalid_argument(std::string("IkdTree::") + what + ": point " +
+                                  std::to_string(i) + " is not finite");
+}
 
 void pull_up(Node* n) {
   n->size = 1;
@@ -154,14 +262,7 @@ std::size_t NodePool::memory_bytes() const {
          free_.capacity() * sizeof(Node*);
 }
 
-Node* build_balanced(Point* first, Point* last, NodePool& pool) {
-  if (first == last) return nullptr;
-  Point lo = *first, hi = *first;
-  for (const Point* p = first; p != last; ++p) {
-    lo = lo.cwiseMin(*p);
-    hi = hi.cwiseMax(*p);
-  }
-  return build_range(first, last, lo, hi, pool);
+Node* build_balanced(Point* first, Point* last, NodePool& pool, float voxel) {
+  return build_range(first, last, pool, voxel);
 }
-
 }  // namespace emvlio::map::detail

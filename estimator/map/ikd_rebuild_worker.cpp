@@ -63,7 +63,8 @@ void RebuildWorker::run() {
     Result r;
     r.pool.add_free(job.slots);
     r.pool.sort_free_for_locality();
-    r.root = build_balanced(job.points.data(), job.points.data() + job.points.size(), r.pool);
+    r.root = build_balanced(job.points.data(), job.points.data() + job.points.size(), r.pool,
+                            job.voxel);
     r.build_ns = thread_cpu_ns() - t0;
 
     lock.lock();

@@ -19,6 +19,7 @@ class RebuildWorker {
   struct Job {
     PointVector points;         // the subtree's valid points
     std::vector<Node*> slots;   // free nodes of the owner's pool the worker may fill
+    float voxel = 0.f;          // planes on voxel faces (build_balanced)
   };
   struct Result {
     Node* root = nullptr;

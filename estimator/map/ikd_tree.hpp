@@ -82,7 +82,7 @@ class IkdTree final : public NearestNeighborMap {
 
  private:
   using Node = detail::Node;
-  enum class OpKind { kInsert, kErasePoint, kEraseBox };
+  enum class OpKind { kInsert, kErasePoint, kEraseBox, kReplace };
   struct LoggedOp {
     OpKind kind;
     Point a, b;
@@ -104,17 +104,22 @@ class IkdTree final : public NearestNeighborMap {
   void insert_downsampled(const Point& p);
   bool insert_indexed(const Point& p);
   void insert_point(const Point& p, Node** start);
+  void insert_batch();
+  void insert_range(Node** slot, Point* first, Point* last, bool check);
   Node* find_with_path(Node* n, const Point& q);
   bool replace_in_place(const Point& old_point, const Point& p);
   std::size_t erase_point(Node** slot, const Point& p);
   std::size_t erase_box(Node** slot, const Box& box);
   void note_entry(Node* n, OpKind kind, const Point& a, const Point& b);
   bool unbalanced(const Node* n) const;
+  // The same from n's counts and one child's size (the other child is not read: no cache miss).
+  bool unbalanced_sizes(const Node* n, std::uint32_t child_size) const;
   void consider_rebuild(Node** slot, const std::vector<Node*>& ancestors_and_self, bool inside);
   bool is_pending_ancestor(const Node* n) const;
   void rebuild_candidate();
+  void rebuild_now(Node** slot, const std::vector<Node*>& ancestors);
   void rebuild_sync(Node** slot);
-  void dispatch_background(Node** slot);
+  void dispatch_background(Node** slot, const std::vector<Node*>& ancestors);
   void poll_background();
   void trim_pool();
   void splice_background();
@@ -139,6 +144,9 @@ class IkdTree final : public NearestNeighborMap {
   PointVector scratch_points_;
   PointVector voxel_points_;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> order_;  // batch in Z-order
+  PointVector batch_;                       // points of new voxels, inserted together
+  std::vector<std::uint64_t> batch_keys_;   // their packed voxel keys (index path)
+  std::vector<Candidate> batch_candidates_; // subtrees the batch left unbalanced
 };
 
 }  // namespace emvlio::map

@@ -19,6 +19,14 @@ bool IkdTree::unbalanced(const Node* n) const {
   return static_cast<double>(n->invalid) > params_.delete_alpha * static_cast<double>(n->size);
 }
 
+bool IkdTree::unbalanced_sizes(const Node* n, std::uint32_t child_size) const {
+  if (n->size < static_cast<std::uint32_t>(params_.min_unbalanced_size)) return false;
+  const std::uint32_t other = n->size - 1 - child_size;
+  const double limit = params_.balance_alpha * static_cast<double>(n->size - 1);
+  if (child_size > limit || other > limit) return true;
+  return static_cast<double>(n->invalid) > params_.delete_alpha * static_cast<double>(n->size);
+}
+
 bool IkdTree::is_pending_ancestor(const Node* n) const {
   return pending_ && std::find(pending_->ancestors.begin(), pending_->ancestors.end(), n) !=
                          pending_->ancestors.end();
@@ -37,18 +45,28 @@ void IkdTree::rebuild_candidate() {
   if (!candidate_.slot) return;
   Node** slot = candidate_.slot;
   candidate_.slot = nullptr;
+  rebuild_now(slot, candidate_.ancestors);
+}
+
+// Large subtrees go to the worker (or wait for it, found again by a later update); others are
+// rebuilt here. The reclaimed deleted nodes are subtracted from the ancestors' counts (their
+// boxes still contain every point, so the siblings need not be read).
+void IkdTree::rebuild_now(Node** slot, const std::vector<Node*>& ancestors) {
   const std::uint32_t valid = (*slot)->size - (*slot)->invalid;
   if (params_.background_rebuild &&
       valid >= static_cast<std::uint32_t>(params_.background_min_points)) {
     if (worker_->busy())
-      ++stats_.deferred_rebuilds;  // found again by a later update
+      ++stats_.deferred_rebuilds;
     else
-      dispatch_background(slot);
+      dispatch_background(slot, ancestors);
     return;
   }
+  const std::uint32_t reclaimed = (*slot)->invalid;
   rebuild_sync(slot);
-  for (auto it = candidate_.ancestors.rbegin(); it != candidate_.ancestors.rend(); ++it)
-    detail::pull_up(*it);
+  for (Node* a : ancestors) {
+    a->size -= reclaimed;
+    a->invalid -= reclaimed;
+  }
   trim_pool();
 }
 
@@ -82,19 +100,20 @@ void IkdTree::rebuild_sync(Node** slot) {
   flatten(*slot, scratch_points_);
   pool_.release_subtree(*slot, stack_);
   *slot = detail::build_balanced(scratch_points_.data(),
-                                 scratch_points_.data() + scratch_points_.size(), pool_);
+                                 scratch_points_.data() + scratch_points_.size(), pool_, voxel_);
   ++stats_.sync_rebuilds;
   stats_.rebuilt_points += static_cast<std::int64_t>(scratch_points_.size());
 }
 
-void IkdTree::dispatch_background(Node** slot) {
+void IkdTree::dispatch_background(Node** slot, const std::vector<Node*>& ancestors) {
   pending_ = std::make_unique<Pending>();
   pending_->slot = slot;
   pending_->old_root = *slot;
-  pending_->ancestors = candidate_.ancestors;
+  pending_->ancestors = ancestors;
   detail::RebuildWorker::Job job;
   flatten(*slot, job.points);
   job.slots = pool_.take_free(job.points.size());
+  job.voxel = voxel_;
   stats_.rebuilt_points += static_cast<std::int64_t>(job.points.size());
   worker_->submit(std::move(job));
 }
@@ -123,6 +142,13 @@ void IkdTree::splice_background() {
       case OpKind::kInsert: insert_point(op.a, pending->slot); break;
       case OpKind::kErasePoint: erase_point(pending->slot, op.a); break;
       case OpKind::kEraseBox: erase_box(pending->slot, Box{op.a, op.b}); break;
+      case OpKind::kReplace:
+        if (!replace_in_place(op.a, op.b)) {
+          path_.clear();
+          erase_point(pending->slot, op.a);
+          insert_point(op.b, pending->slot);
+        }
+        break;
     }
   }
   in_replay_ = false;

@@ -58,7 +58,7 @@ struct KnnSearch {
   void visit(const Node* n) {
     prefetch_children(n);
     if (!n->deleted) offer(n->point);
-    const float gap = query[n->axis] - n->point[n->axis];
+    const float gap = query[n->axis] - n->split;
     const float plane2 = gap * gap;
     const Node* near = gap < 0.f ? n->left : n->right;
     const Node* far = gap < 0.f ? n->right : n->left;
@@ -87,7 +87,7 @@ void box_visit(const Node* n, const Box& box, PointVector& out) {
   }
   prefetch_children(n);
   if (!n->deleted && box.contains(n->point)) out.push_back(n->point);
-  const float split = n->point[n->axis];
+  const float split = n->split;
   if (box.min[n->axis] <= split) box_visit(n->left, box, out);  // left: coordinate <= split
   if (box.max[n->axis] >= split) box_visit(n->right, box, out);
 }

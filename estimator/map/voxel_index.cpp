@@ -10,14 +10,20 @@ std::optional<std::uint64_t> VoxelIndex::pack(const VoxelKey& k) {
   return bits(k.x) | bits(k.y) << 21 | bits(k.z) << 42;  // never kEmpty: bit 63 stays 0
 }
 
-// splitmix64's finalizer: packed keys of neighbouring voxels differ in few bits.
+// Homes keep space together: the 4 x 4 x 4 voxels of a block share a 64-slot window (the
+// low 2 bits of each axis pick the slot in it), and splitmix64's finalizer scatters the blocks.
+// Inserts come in Z-order, which visits a block's voxels one after the other, so consecutive
+// probes mostly hit cache lines already loaded.
 std::size_t VoxelIndex::home(std::uint64_t key) const {
-  key ^= key >> 30;
-  key *= 0xbf58476d1ce4e5b9ULL;
-  key ^= key >> 27;
-  key *= 0x94d049bb133111ebULL;
-  key ^= key >> 31;
-  return static_cast<std::size_t>(key) & (slots_.size() - 1);
+  constexpr std::uint64_t kLow = 3 | 3ULL << 21 | 3ULL << 42;
+  const std::uint64_t local = (key & 3) | (key >> 21 & 3) << 2 | (key >> 42 & 3) << 4;
+  std::uint64_t block = key & ~kLow;
+  block ^= block >> 30;
+  block *= 0xbf58476d1ce4e5b9ULL;
+  block ^= block >> 27;
+  block *= 0x94d049bb133111ebULL;
+  block ^= block >> 31;
+  return static_cast<std::size_t>(block << 6 | local) & (slots_.size() - 1);
 }
 
 std::size_t VoxelIndex::locate(std::uint64_t key) const {
