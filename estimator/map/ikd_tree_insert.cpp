@@ -165,7 +165,7 @@ bool IkdTree::replace_in_place(const Point& old_point, const Point& p) {
     a->box_min = a->box_min.cwiseMin(p);
     a->box_max = a->box_max.cwiseMax(p);
   }
-  ++stats_.replaced_in_place;
+  if (!in_replay_) ++stats_.replaced_in_place;  // replays repeat a replacement already counted
   return true;
 }
 

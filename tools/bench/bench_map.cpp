@@ -1,7 +1,8 @@
 // emvlio bench map: the ikd-Tree against the static kd-tree baseline (pcl::KdTreeFLANN) on a
 // LiDAR-like stream. The stream is a ray-cast synthetic drive generated here (a street of
-// buildings, parked cars and poles over a ground plane; 32 rings x 300 azimuths, 0.4 m
-// voxels, ~5k points per scan), so the suite needs neither the simulator nor data files.
+// buildings, parked cars and poles over a ground plane; 32 rings x 240 azimuths, 0.4 m
+// voxels, ~5.3k points per scan as in issue 6's "~5k"; 300 azimuths gave 6.2k), so the suite
+// needs neither the simulator nor data files.
 // Figures at map sizes of 100k / 250k / 500k points (issue 6): incremental update per scan
 // (main thread, and the worker's rebuild time per scan), 5k 5-NN queries, the baseline's
 // whole-map and 50 m local-map rebuilds, and heap use measured with mallinfo2().
@@ -36,7 +37,7 @@ using map::Point;
 using map::PointVector;
 
 constexpr float kVoxel = 0.4f;
-constexpr int kRings = 32, kAzimuths = 300;
+constexpr int kRings = 32, kAzimuths = 240;
 constexpr float kMaxRange = 80.f, kSensorHeight = 1.8f, kStepM = 2.0f;
 constexpr std::size_t kSizes[] = {100000, 250000, 500000};
 constexpr int kUpdateScans = 30;  // scans timed per update benchmark
