@@ -12,6 +12,7 @@
 // neighbours are ordered by neighbor_less (ties by coordinates).
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -74,6 +75,10 @@ class IkdTree final : public NearestNeighborMap {
   void wait_for_background();
   bool background_in_flight() const;
   const IkdTreeStats& stats() const { return stats_; }
+  // "" when the structure is sound, else what is wrong (tests): subtree sizes and deleted
+  // counts, boxes containing the valid points, left <= split <= right, and the voxel index
+  // holding exactly the tree's valid points.
+  std::string check_invariants() const;
   // Height of the tree (tests of balance).
   int height() const;
   // Nodes in the tree (deleted ones included) and free node slots in the pool.

@@ -47,8 +47,12 @@ void IkdTree::insert(const PointVector& points) {
   batch_.clear();
   batch_keys_.clear();
   const bool indexed = voxel_ > 0.f && params_.voxel_index;
-  for (const auto& [code, index] : order_) {
-    const Point& p = points[index];
+  constexpr std::size_t kAhead = 8;  // probes in flight while one point is decided
+  for (std::size_t i = 0; i < order_.size(); ++i) {
+    if (indexed && i + kAhead < order_.size())
+      if (const auto k = detail::VoxelIndex::pack(voxel_key(points[order_[i + kAhead].second], voxel_)))
+        index_.prefetch(*k);
+    const Point& p = points[order_[i].second];
     if (voxel_ <= 0.f)
       batch_.push_back(p);
     else if (!indexed || !insert_indexed(p))

@@ -18,6 +18,10 @@ class VoxelIndex {
 
   const Point* find(std::uint64_t key) const;
   void set(std::uint64_t key, const Point& p);  // insert or overwrite
+  // Asks the cache for the key's home slot ahead of find() (the probes are memory-bound).
+  void prefetch(std::uint64_t key) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[home(key)]);
+  }
   void erase(std::uint64_t key);
   // Drops every entry whose point lies in the box (box deletes; O(entries)).
   void erase_in_box(const Box& box);

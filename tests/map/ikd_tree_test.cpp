@@ -79,7 +79,10 @@ void run_random_ops(const IkdTreeParams& params, float voxel, unsigned seed, int
       oracle.build(ps);
     }
     ASSERT_EQ(tree.size(), oracle.points().size()) << "step " << step;
-    if (step % 10 == 0) expect_same_queries(tree, oracle, rng, 20);
+    if (step % 10 == 0) {
+      ASSERT_EQ(tree.check_invariants(), "") << "step " << step;
+      expect_same_queries(tree, oracle, rng, 20);
+    }
   }
   tree.wait_for_background();
   expect_same_queries(tree, oracle, rng, 200);
@@ -110,6 +113,34 @@ TEST(IkdTree, RandomOpsMatchBruteForceTightBalance) {
   p.delete_alpha = 0.1;
   p.min_unbalanced_size = 2;
   run_random_ops(p, 0.4f, 3, 800);
+}
+
+// A scan-like stream: every batch revisits the same voxels with points nearer their centres.
+// The split planes lie on voxel faces, so every replacement is done in place: no deleted node
+// is left behind and the node count stays the voxel count. Batches that grow the map are
+// inserted at once and stay balanced.
+TEST(IkdTree, ReplacementsStayInPlaceAndBatchesStayBalanced) {
+  const float voxel = 0.4f;
+  IkdTree tree(sync_params(), voxel);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> jitter(-0.5f, 0.5f);
+  for (int round = 0; round < 8; ++round) {
+    PointVector ps;
+    const float spread = 0.9f / static_cast<float>(round + 1);  // nearer the centres each round
+    for (int i = 0; i < 60; ++i)
+      for (int j = 0; j < 40; ++j)
+        for (int k = 0; k < 3; ++k)
+          ps.push_back(voxel * Point(i + 0.5f + spread * jitter(rng), j + 0.5f + spread * jitter(rng),
+                                     k + 0.5f + spread * jitter(rng)));
+    tree.insert(ps);
+    ASSERT_EQ(tree.check_invariants(), "") << "round " << round;
+  }
+  const IkdTreeStats& s = tree.stats();
+  EXPECT_GT(s.downsample_replaced, 5000);
+  EXPECT_EQ(s.replaced_in_place, s.downsample_replaced) << "a replacement needed delete + insert";
+  EXPECT_EQ(tree.size(), 60u * 40u * 3u);
+  EXPECT_EQ(tree.node_count(), tree.size()) << "deleted nodes were left in the tree";
+  EXPECT_LE(tree.height(), 2 * 13);  // log2(7200) ~ 12.8
 }
 
 TEST(IkdTree, EmptyTreeAnswersNothing) {

@@ -44,6 +44,9 @@ TEST(IkdTreeThreads, BackgroundRebuildsMatchBruteForceAndNeverBlockSearches) {
       ASSERT_EQ(tree.remove_points({victim}), oracle.remove_point(victim));
     }
     ASSERT_EQ(tree.size(), oracle.points().size());
+    if (step % 20 == 0) {
+      ASSERT_EQ(tree.check_invariants(), "") << "step " << step;
+    }
     for (int i = 0; i < 5; ++i) {
       if (tree.background_in_flight()) ++searches_during_rebuild;
       const Point q = random_point(rng, 8.f) + shift;
