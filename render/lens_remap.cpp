@@ -8,6 +8,16 @@ namespace emvlio::render {
 
 namespace {
 
+// Bilinear grey at the tap whose top-left sample is p[0] (top-right p[1]) and whose lower
+// row starts at p[below]. One definition for both remaps, so they give the same pixels.
+// Rounds half up like std::lround for v >= 0 (the sum is exact in double), without its call.
+inline std::uint8_t bilinear_grey(const std::uint8_t* p, std::ptrdiff_t below, float wx, float wy) {
+  const float top = p[0] + wx * (p[1] - p[0]);
+  const float bottom = p[below] + wx * (p[below + 1] - p[below]);
+  const float v = top + wy * (bottom - top);
+  return static_cast<std::uint8_t>(static_cast<int>(static_cast<double>(v) + 0.5));
+}
+
 // Undistorted normalized coordinates of output pixel (u, v).
 bool pixel_ray(const PinholeCamera& c, double u, double v, Eigen::Vector2d& out) {
   return undistort(c, Eigen::Vector2d((u - c.cx) / c.fx, (v - c.cy) / c.fy), out);
@@ -70,6 +80,7 @@ LensRemap make_lens_remap(const PinholeCamera& cam, int max_side) {
   s.cy = -lo.y() * s.fy + 2.0;
 
   remap.taps.resize(static_cast<std::size_t>(cam.width) * cam.height);
+  remap.base_bottom_up.assign(remap.taps.size(), -1);
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
       LensRemap::Tap& tap = remap.taps[static_cast<std::size_t>(v) * cam.width + u];
@@ -79,6 +90,7 @@ LensRemap make_lens_remap(const PinholeCamera& cam, int max_side) {
       const int x0 = static_cast<int>(std::floor(su)), y0 = static_cast<int>(std::floor(sv));
       if (x0 < 0 || y0 < 0 || x0 + 1 >= s.width || y0 + 1 >= s.height) continue;
       tap.base = y0 * s.width + x0;
+      remap.base_bottom_up[static_cast<std::size_t>(v) * cam.width + u] = (s.height - 1 - y0) * s.width + x0;
       tap.wx = static_cast<float>(su - x0);
       tap.wy = static_cast<float>(sv - y0);
       tap.nearest = static_cast<int>(std::lround(sv)) * s.width + static_cast<int>(std::lround(su));
@@ -98,12 +110,24 @@ CameraFrame apply_lens_remap(const LensRemap& remap, const PinholeCamera& cam,
   for (std::size_t i = 0; i < remap.taps.size(); ++i) {
     const LensRemap::Tap& t = remap.taps[i];
     if (t.base < 0) continue;
-    const float top = g[t.base] + t.wx * (g[t.base + 1] - g[t.base]);
-    const float bottom = g[t.base + sw] + t.wx * (g[t.base + sw + 1] - g[t.base + sw]);
-    out.grey.pixels[i] = static_cast<std::uint8_t>(std::lround(top + t.wy * (bottom - top)));
+    out.grey.pixels[i] = bilinear_grey(g + t.base, sw, t.wx, t.wy);
     out.depth.depth_m[i] = src.depth.depth_m[static_cast<std::size_t>(t.nearest)];
   }
   return out;
+}
+
+void apply_lens_remap_grey_bottom_up(const LensRemap& remap, const PinholeCamera& cam,
+                                     const std::uint8_t* src, Image& out) {
+  out.width = cam.width;
+  out.height = cam.height;
+  out.channels = 1;
+  out.pixels.resize(remap.taps.size());  // every pixel is written below
+  const std::ptrdiff_t below = -static_cast<std::ptrdiff_t>(remap.source.width);
+  for (std::size_t i = 0; i < remap.taps.size(); ++i) {
+    const LensRemap::Tap& t = remap.taps[i];
+    const std::int32_t base = remap.base_bottom_up[i];
+    out.pixels[i] = base < 0 ? std::uint8_t{0} : bilinear_grey(src + base, below, t.wx, t.wy);
+  }
 }
 
 }  // namespace emvlio::render

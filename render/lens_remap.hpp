@@ -17,6 +17,9 @@ struct LensRemap {
     std::int32_t nearest = -1;  // nearest source pixel (depth)
   };
   std::vector<Tap> taps;  // one per output pixel
+  // Per tap: index of the top-left tap in the source as GL reads it back (bottom row first),
+  // so the grey remap needs no row flip; -1 where base is -1. The tap below is at - width.
+  std::vector<std::int32_t> base_bottom_up;
 };
 
 bool same_camera(const PinholeCamera& a, const PinholeCamera& b);
@@ -28,5 +31,10 @@ LensRemap make_lens_remap(const PinholeCamera& camera, int max_side);
 // Applies the remap to a rendered source frame (grey bilinear, depth nearest).
 CameraFrame apply_lens_remap(const LensRemap& remap, const PinholeCamera& camera,
                              const CameraFrame& source);
+
+// The grey half of apply_lens_remap (the same pixels) from a bottom-up source of
+// remap.source's size into `out` (resized to the camera's size).
+void apply_lens_remap_grey_bottom_up(const LensRemap& remap, const PinholeCamera& camera,
+                                     const std::uint8_t* source, Image& out);
 
 }  // namespace emvlio::render

@@ -1,13 +1,17 @@
 // Textured meshes from a pinhole camera with GL 3.3 core: one FBO with an R8 grey and an
 // R32F depth attachment. Depth is written by the fragment shader as the interpolated camera
 // z: z is affine on a triangle, so perspective-correct interpolation gives it exactly, with
-// no depth-buffer linearization error.
+// no depth-buffer linearization error. The z-buffer (visibility only) is 24-bit fixed point:
+// with the usual [0, 1] depth mapping a 32-bit float buffer is no finer near 1 (far away),
+// where the precision matters, and llvmpipe tests it faster (same pixels on the simulator's
+// worlds; docs/BENCHMARKS.md, sim).
 #include "render/mesh_renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -40,6 +44,15 @@ layout(location = 1) out float depth;
 void main() {
   grey = texture(tex, v_uv).r;
   depth = v_z;
+})";
+
+// Grey only (render_grey): nothing is written to a second attachment.
+const char* kMeshGreyFs = R"(#version 330 core
+in vec2 v_uv;
+uniform sampler2D tex;
+layout(location = 0) out float grey;
+void main() {
+  grey = texture(tex, v_uv).r;
 })";
 
 constexpr int kMaxSide = 4096;
@@ -78,25 +91,35 @@ struct GpuMesh {
 
 struct MeshRenderer::Impl {
   OffscreenContext& ctx;
-  GLuint program = 0;
+  GLuint program = 0, grey_program = 0;
   std::vector<GLuint> textures;
   std::vector<GpuMesh> meshes;
-  GLuint fbo = 0, grey_rb = 0, depth_rb = 0, zbuffer_rb = 0;
+  // fbo: grey + depth + z-buffer; grey_fbo: the same grey and z-buffer storage, no depth.
+  GLuint fbo = 0, grey_fbo = 0, grey_rb = 0, depth_rb = 0, zbuffer_rb = 0;
   int fb_width = 0, fb_height = 0;
   std::vector<std::pair<PinholeCamera, LensRemap>> remaps;  // one per camera model seen
+  std::vector<std::uint8_t> readback;  // render_grey's bottom-up scratch, reused
 
-  Impl(OffscreenContext& c, const MeshWorld& world);
+  Impl(OffscreenContext& c, const MeshWorld& world, const MeshRendererOptions& options);
   ~Impl();
-  void upload_texture(const GreyTexture& t, std::size_t index);
+  void upload_texture(const GreyTexture& t, std::size_t index, TextureFilter filter);
   void upload_mesh(const TexturedMesh& m, std::size_t index, std::size_t num_textures);
   void ensure_framebuffer(int w, int h);
+  const LensRemap& remap_for(const PinholeCamera& cam);
+  void draw(const PinholeCamera& cam, const Eigen::Isometry3d& T_world_cam, bool with_depth);
   CameraFrame render_pinhole(const PinholeCamera& cam, const Eigen::Isometry3d& T_world_cam);
+  const std::uint8_t* render_grey_bottom_up(const PinholeCamera& cam,
+                                            const Eigen::Isometry3d& T_world_cam);
 };
 
-MeshRenderer::Impl::Impl(OffscreenContext& c, const MeshWorld& world) : ctx(c) {
+MeshRenderer::Impl::Impl(OffscreenContext& c, const MeshWorld& world,
+                         const MeshRendererOptions& options)
+    : ctx(c) {
   ctx.make_current();
   program = gl::build_program(kMeshVs, kMeshFs, "mesh camera");
-  for (std::size_t i = 0; i < world.textures.size(); ++i) upload_texture(world.textures[i], i);
+  grey_program = gl::build_program(kMeshVs, kMeshGreyFs, "mesh camera (grey)");
+  for (std::size_t i = 0; i < world.textures.size(); ++i)
+    upload_texture(world.textures[i], i, options.filter);
   for (std::size_t i = 0; i < world.meshes.size(); ++i)
     upload_mesh(world.meshes[i], i, world.textures.size());
   glBindVertexArray(0);
@@ -113,13 +136,16 @@ MeshRenderer::Impl::~Impl() {
   }
   if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
   glDeleteFramebuffers(1, &fbo);
+  glDeleteFramebuffers(1, &grey_fbo);
   glDeleteRenderbuffers(1, &grey_rb);
   glDeleteRenderbuffers(1, &depth_rb);
   glDeleteRenderbuffers(1, &zbuffer_rb);
   gl::delete_program(program);
+  gl::delete_program(grey_program);
 }
 
-void MeshRenderer::Impl::upload_texture(const GreyTexture& t, std::size_t index) {
+void MeshRenderer::Impl::upload_texture(const GreyTexture& t, std::size_t index,
+                                        TextureFilter filter) {
   if (t.width < 1 || t.height < 1 || t.width > kMaxSide || t.height > kMaxSide ||
       t.pixels.size() != static_cast<std::size_t>(t.width) * t.height)
     throw RenderError("MeshWorld.textures[" + std::to_string(index) +
@@ -131,8 +157,9 @@ void MeshRenderer::Impl::upload_texture(const GreyTexture& t, std::size_t index)
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, t.width, t.height, 0, GL_RED, GL_UNSIGNED_BYTE,
                t.pixels.data());
-  glGenerateMipmap(GL_TEXTURE_2D);  // trilinear: distant surfaces do not alias (KLT likes it)
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glGenerateMipmap(GL_TEXTURE_2D);  // mipmaps: distant surfaces do not alias (KLT likes it)
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                  filter == TextureFilter::kTrilinear ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR_MIPMAP_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
@@ -179,6 +206,7 @@ void MeshRenderer::Impl::ensure_framebuffer(int w, int h) {
   if (fbo != 0 && w == fb_width && h == fb_height) return;
   if (fbo == 0) {
     glGenFramebuffers(1, &fbo);
+    glGenFramebuffers(1, &grey_fbo);
     glGenRenderbuffers(1, &grey_rb);
     glGenRenderbuffers(1, &depth_rb);
     glGenRenderbuffers(1, &zbuffer_rb);
@@ -188,7 +216,7 @@ void MeshRenderer::Impl::ensure_framebuffer(int w, int h) {
   glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_R32F, w, h);
   glBindRenderbuffer(GL_RENDERBUFFER, zbuffer_rb);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, grey_rb);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, depth_rb);
@@ -198,17 +226,26 @@ void MeshRenderer::Impl::ensure_framebuffer(int w, int h) {
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw RenderError("mesh framebuffer incomplete at " + std::to_string(w) + "x" +
                       std::to_string(h));
+  glBindFramebuffer(GL_FRAMEBUFFER, grey_fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, grey_rb);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, zbuffer_rb);
+  glDrawBuffers(1, buffers);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RenderError("mesh grey framebuffer incomplete at " + std::to_string(w) + "x" +
+                      std::to_string(h));
   fb_width = w;
   fb_height = h;
 }
 
-CameraFrame MeshRenderer::Impl::render_pinhole(const PinholeCamera& cam,
-                                               const Eigen::Isometry3d& T_world_cam) {
+// Draws every mesh into fbo (with_depth) or grey_fbo; leaves that framebuffer bound.
+void MeshRenderer::Impl::draw(const PinholeCamera& cam, const Eigen::Isometry3d& T_world_cam,
+                              bool with_depth) {
   ensure_framebuffer(cam.width, cam.height);
   const Eigen::Matrix4d T_cam_world = T_world_cam.inverse().matrix();
   const Eigen::Matrix4f clip = (clip_from_camera(cam) * T_cam_world).cast<float>();
   const Eigen::Vector4f z_row = T_cam_world.row(2).transpose().cast<float>();
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  const GLuint prog = with_depth ? program : grey_program;
+  glBindFramebuffer(GL_FRAMEBUFFER, with_depth ? fbo : grey_fbo);
   glViewport(0, 0, cam.width, cam.height);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
@@ -217,13 +254,13 @@ CameraFrame MeshRenderer::Impl::render_pinhole(const PinholeCamera& cam,
   glDepthMask(GL_TRUE);
   const GLfloat zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   glClearBufferfv(GL_COLOR, 0, zero);
-  glClearBufferfv(GL_COLOR, 1, zero);
+  if (with_depth) glClearBufferfv(GL_COLOR, 1, zero);
   glClearDepth(1.0);
   glClear(GL_DEPTH_BUFFER_BIT);
-  glUseProgram(program);
-  glUniformMatrix4fv(glGetUniformLocation(program, "clip_from_world"), 1, GL_FALSE, clip.data());
-  glUniform4fv(glGetUniformLocation(program, "cam_z_row"), 1, z_row.data());
-  glUniform1i(glGetUniformLocation(program, "tex"), 0);
+  glUseProgram(prog);
+  glUniformMatrix4fv(glGetUniformLocation(prog, "clip_from_world"), 1, GL_FALSE, clip.data());
+  if (with_depth) glUniform4fv(glGetUniformLocation(prog, "cam_z_row"), 1, z_row.data());
+  glUniform1i(glGetUniformLocation(prog, "tex"), 0);
   glActiveTexture(GL_TEXTURE0);
   for (const auto& m : meshes) {
     glBindTexture(GL_TEXTURE_2D, textures[static_cast<std::size_t>(m.texture)]);
@@ -231,6 +268,11 @@ CameraFrame MeshRenderer::Impl::render_pinhole(const PinholeCamera& cam,
     glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
   }
   glBindVertexArray(0);
+}
+
+CameraFrame MeshRenderer::Impl::render_pinhole(const PinholeCamera& cam,
+                                               const Eigen::Isometry3d& T_world_cam) {
+  draw(cam, T_world_cam, true);
   CameraFrame frame;
   frame.grey = Image(cam.width, cam.height, 1);
   frame.depth.width = cam.width;
@@ -249,23 +291,58 @@ CameraFrame MeshRenderer::Impl::render_pinhole(const PinholeCamera& cam,
   return frame;
 }
 
-MeshRenderer::MeshRenderer(OffscreenContext& ctx, const MeshWorld& world)
-    : impl_(std::make_unique<Impl>(ctx, world)) {}
+// The grey image of cam, bottom row first, in the reused scratch buffer.
+const std::uint8_t* MeshRenderer::Impl::render_grey_bottom_up(
+    const PinholeCamera& cam, const Eigen::Isometry3d& T_world_cam) {
+  draw(cam, T_world_cam, false);
+  readback.resize(static_cast<std::size_t>(cam.width) * cam.height);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, cam.width, cam.height, GL_RED, GL_UNSIGNED_BYTE, readback.data());
+  gl::check_error("mesh camera render (grey)");
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return readback.data();
+}
+
+const LensRemap& MeshRenderer::Impl::remap_for(const PinholeCamera& camera) {
+  for (const auto& [cam, r] : remaps)
+    if (same_camera(cam, camera)) return r;
+  // Once per camera model (the undistortion is the slow part).
+  remaps.emplace_back(camera, make_lens_remap(camera, kMaxSide));
+  return remaps.back().second;
+}
+
+MeshRenderer::MeshRenderer(OffscreenContext& ctx, const MeshWorld& world,
+                           MeshRendererOptions options)
+    : impl_(std::make_unique<Impl>(ctx, world, options)) {}
 MeshRenderer::~MeshRenderer() = default;
 
 CameraFrame MeshRenderer::render(const PinholeCamera& camera, const Eigen::Isometry3d& T_world_cam) {
   check_camera(camera);
   impl_->ctx.make_current();
   if (camera.lens == LensModel::kPinhole) return impl_->render_pinhole(camera, T_world_cam);
-  const LensRemap* remap = nullptr;
-  for (const auto& [cam, r] : impl_->remaps)
-    if (same_camera(cam, camera)) remap = &r;
-  if (remap == nullptr) {  // once per camera model (the undistortion is the slow part)
-    impl_->remaps.emplace_back(camera, make_lens_remap(camera, kMaxSide));
-    remap = &impl_->remaps.back().second;
+  const LensRemap& remap = impl_->remap_for(camera);
+  const CameraFrame wide = impl_->render_pinhole(remap.source, T_world_cam);
+  return apply_lens_remap(remap, camera, wide);
+}
+
+void MeshRenderer::render_grey(const PinholeCamera& camera, const Eigen::Isometry3d& T_world_cam,
+                               Image& grey) {
+  check_camera(camera);
+  impl_->ctx.make_current();
+  if (camera.lens != LensModel::kPinhole) {
+    const LensRemap& remap = impl_->remap_for(camera);
+    apply_lens_remap_grey_bottom_up(remap, camera, impl_->render_grey_bottom_up(remap.source, T_world_cam), grey);
+    return;
   }
-  const CameraFrame wide = impl_->render_pinhole(remap->source, T_world_cam);
-  return apply_lens_remap(*remap, camera, wide);
+  const std::uint8_t* src = impl_->render_grey_bottom_up(camera, T_world_cam);
+  const auto w = static_cast<std::size_t>(camera.width);
+  grey.width = camera.width;
+  grey.height = camera.height;
+  grey.channels = 1;
+  grey.pixels.resize(w * static_cast<std::size_t>(camera.height));
+  for (int r = 0; r < camera.height; ++r)  // GL's bottom row is the image's last
+    std::copy_n(src + static_cast<std::size_t>(camera.height - 1 - r) * w, w, grey.pixels.data() + r * w);
 }
 
 }  // namespace emvlio::render

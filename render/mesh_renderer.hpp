@@ -66,17 +66,32 @@ struct CameraFrame {
   DepthImage depth;  // metric z (m); 0 = no surface
 };
 
+// How minified textures are sampled. Trilinear blends the two nearest mip levels, so the
+// sharpness changes smoothly with distance. Mip-nearest samples one level bilinearly: about a
+// third cheaper per frame on llvmpipe (docs/BENCHMARKS.md, sim), with a step in sharpness where
+// the level changes (a faint line across receding surfaces).
+enum class TextureFilter { kTrilinear, kMipmapNearest };
+
+struct MeshRendererOptions {
+  TextureFilter filter = TextureFilter::kTrilinear;
+};
+
 class MeshRenderer {
  public:
   // Uploads the world's meshes and textures (mipmapped) once. Throws RenderError on bad
   // indices, uv counts or texture references.
-  MeshRenderer(OffscreenContext& ctx, const MeshWorld& world);
+  MeshRenderer(OffscreenContext& ctx, const MeshWorld& world, MeshRendererOptions options = {});
   ~MeshRenderer();
   MeshRenderer(const MeshRenderer&) = delete;
   MeshRenderer& operator=(const MeshRenderer&) = delete;
 
   // Renders the world from T_world_cam. Background (no surface) is grey 0, depth 0.
   CameraFrame render(const PinholeCamera& camera, const Eigen::Isometry3d& T_world_cam);
+  // The grey image of render() alone, pixel for pixel the same, into `grey` (resized; its
+  // storage is reused): no depth is drawn, read back or remapped, and the GL readback goes to
+  // a scratch buffer kept between calls (the simulator's cameras, 60 frames a second).
+  void render_grey(const PinholeCamera& camera, const Eigen::Isometry3d& T_world_cam,
+                   Image& grey);
 
  private:
   struct Impl;

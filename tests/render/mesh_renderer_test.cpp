@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/mesh_renderer.hpp"
@@ -133,6 +134,26 @@ TEST(MeshRenderer, BackgroundIsZeroAndPosesAreReusedDeterministically) {
   const CameraFrame b = renderer.render(cam, look_pose());
   EXPECT_EQ(a.grey.pixels, b.grey.pixels);
   EXPECT_EQ(a.depth.depth_m, b.depth.depth_m);
+}
+
+// Oracle: render_grey is render().grey without the depth work, pixel for pixel, for every
+// lens model, also when the scratch buffer is reused across models and sizes.
+TEST(MeshRenderer, GreyOnlyRenderEqualsTheGreyOfTheFullRender) {
+  OffscreenContext ctx;
+  MeshRenderer renderer(ctx, slanted_world());
+  Image grey;
+  for (int round = 0; round < 2; ++round)
+    for (LensModel lens : {LensModel::kRadtan, LensModel::kPinhole, LensModel::kEquidistant}) {
+      PinholeCamera cam = camera(lens);
+      if (round == 1) cam.width = 640, cam.height = 480, cam.cx = 319.5, cam.cy = 239.5;
+      const CameraFrame full = renderer.render(cam, look_pose());
+      renderer.render_grey(cam, look_pose(), grey);
+      ASSERT_EQ(grey.width, cam.width);
+      ASSERT_EQ(grey.height, cam.height);
+      ASSERT_EQ(grey.channels, 1);
+      EXPECT_EQ(grey.pixels, full.grey.pixels) << "lens " << static_cast<int>(lens) << " round " << round;
+      EXPECT_GT(*std::max_element(grey.pixels.begin(), grey.pixels.end()), 100);  // not blank
+    }
 }
 
 TEST(MeshRenderer, RejectsBadWorldsAndCameras) {
