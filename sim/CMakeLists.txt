@@ -4,7 +4,7 @@ emvlio_add_library(emvlio_sim
   SOURCES
     bspline.cpp trajectory.cpp texture.cpp world.cpp world_assembler.cpp world_quad.cpp
     world_simple.cpp ray_caster.cpp imu_synth.cpp lidar_synth.cpp camera_synth.cpp
-    scenario.cpp simulation.cpp sim_source.cpp preview.cpp
+    scenario.cpp simulation.cpp scan_prefetcher.cpp sim_source.cpp preview.cpp
   PUBLIC emvlio_common emvlio_io emvlio_render
   PRIVATE embree Threads::Threads)
 target_compile_definitions(emvlio_sim PRIVATE

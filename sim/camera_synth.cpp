@@ -36,17 +36,26 @@ render::MeshWorld to_mesh_world(const World& world, bool with_sky) {
   return out;
 }
 
-CameraSynthesizer::CameraSynthesizer(const World& world, std::vector<common::CameraParams> cameras)
+CameraSynthesizer::CameraSynthesizer(const World& world, std::vector<common::CameraParams> cameras,
+                                     CameraTextureFilter filter)
     : cameras_(std::move(cameras)) {
   for (const auto& c : cameras_) pinholes_.push_back(to_pinhole(c));
   context_ = std::make_unique<render::OffscreenContext>();
-  renderer_ = std::make_unique<render::MeshRenderer>(*context_, to_mesh_world(world));
+  render::MeshRendererOptions options;
+  options.filter = filter == CameraTextureFilter::kTrilinear ? render::TextureFilter::kTrilinear
+                                                             : render::TextureFilter::kMipmapNearest;
+  renderer_ = std::make_unique<render::MeshRenderer>(*context_, to_mesh_world(world), options);
 }
 
 CameraSynthesizer::~CameraSynthesizer() = default;
 
 render::CameraFrame CameraSynthesizer::render(std::size_t i, const Eigen::Isometry3d& T_world_cam) {
   return renderer_->render(pinholes_.at(i), T_world_cam);
+}
+
+void CameraSynthesizer::render_grey(std::size_t i, const Eigen::Isometry3d& T_world_cam,
+                                    render::Image& grey) {
+  renderer_->render_grey(pinholes_.at(i), T_world_cam, grey);
 }
 
 CameraDegrader::CameraDegrader(double pixel_noise, std::uint64_t seed)

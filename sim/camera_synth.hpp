@@ -22,7 +22,8 @@ render::MeshWorld to_mesh_world(const World& world, bool with_sky = true);
 
 class CameraSynthesizer {
  public:
-  CameraSynthesizer(const World& world, std::vector<common::CameraParams> cameras);
+  CameraSynthesizer(const World& world, std::vector<common::CameraParams> cameras,
+                    CameraTextureFilter filter = CameraTextureFilter::kTrilinear);
   ~CameraSynthesizer();
   CameraSynthesizer(const CameraSynthesizer&) = delete;
   CameraSynthesizer& operator=(const CameraSynthesizer&) = delete;
@@ -30,6 +31,8 @@ class CameraSynthesizer {
   const std::vector<common::CameraParams>& cameras() const { return cameras_; }
   // The noiseless grey image and depth of camera i seen from T_world_cam.
   render::CameraFrame render(std::size_t i, const Eigen::Isometry3d& T_world_cam);
+  // Its grey image alone (the same pixels, no depth: what the sequence streams carry).
+  void render_grey(std::size_t i, const Eigen::Isometry3d& T_world_cam, render::Image& grey);
 
  private:
   std::vector<common::CameraParams> cameras_;

@@ -47,7 +47,7 @@ render::Image top_view(const Simulation& sim, int size_px) {
 }
 
 std::vector<render::Image> camera_frames(const Simulation& sim, common::Timestamp t) {
-  CameraSynthesizer cams(sim.world(), sim.rig().cameras);
+  CameraSynthesizer cams(sim.world(), sim.rig().cameras, sim.scenario().camera_texture_filter);
   std::vector<render::Image> out;
   const Eigen::Isometry3d T_world_imu = sim.state_at(t).T_world_imu;
   for (std::size_t i = 0; i < sim.rig().cameras.size(); ++i)

@@ -154,6 +154,15 @@ struct FaultParams {
   bool active(double t_s) const { return t_s >= start_s && t_s < end_s; }
 };
 
+// How the cameras sample minified textures (render::TextureFilter). mipmap_nearest: about a
+// third cheaper per frame than trilinear, with a faint step in sharpness where the mip level
+// changes on receding surfaces (docs/SIMULATOR.md).
+enum class CameraTextureFilter { kTrilinear, kMipmapNearest };
+
+inline const common::ChoiceNames<CameraTextureFilter> kCameraTextureFilterNames = {
+    {"trilinear", CameraTextureFilter::kTrilinear},
+    {"mipmap_nearest", CameraTextureFilter::kMipmapNearest}};
+
 struct ScenarioParams {
   std::string name = "scenario";
   std::string description;
@@ -162,6 +171,7 @@ struct ScenarioParams {
   // True camera-IMU clock offset on top of the rig's calibrated one: images are stamped
   // t_true - (rig offset + this), so an estimator trusting the rig sees a misalignment.
   double camera_time_offset_s = 0.0;
+  CameraTextureFilter camera_texture_filter = CameraTextureFilter::kMipmapNearest;
   WorldParams world;
   TrajectoryParams trajectory;
   SensorNoiseParams noise;
@@ -174,6 +184,7 @@ struct ScenarioParams {
     v.field("duration_s", duration_s, common::Limits<double>{0.1, 3600.0});
     v.field("seed", seed, common::Limits<int>{0, 1 << 30});
     v.field("camera_time_offset_s", camera_time_offset_s, common::Limits<double>{-0.5, 0.5});
+    v.choice("camera_texture_filter", camera_texture_filter, kCameraTextureFilterNames);
     v.section("world", world);
     v.section("trajectory", trajectory);
     v.section("noise", noise);

@@ -4,12 +4,14 @@
 #include "sim/camera_synth.hpp"
 #include "sim/imu_synth.hpp"
 #include "sim/lidar_synth.hpp"
+#include "sim/scan_prefetcher.hpp"
 #include "sim/simulation.hpp"
 
 namespace emvlio::sim {
 namespace {
 
 constexpr common::Timestamp kNever = std::numeric_limits<common::Timestamp>::max();
+constexpr std::size_t kScansAhead = 3;  // ~4.5 MB of 64 x 1024 scans waiting at most
 
 // One RNG stream per sensor: seed and sensor index mixed by splitmix64's finalizer.
 std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t sensor) {
@@ -26,7 +28,7 @@ common::Timestamp tick(std::int64_t k, double rate_hz) {
 class SimSource : public io::SequenceSource {
  public:
   SimSource(std::shared_ptr<const Simulation> sim, const SimOptions& options)
-      : sim_(std::move(sim)), rig_(sim_->rig()) {
+      : sim_(std::move(sim)), rig_(sim_->rig()), prefetch_lidar_(options.prefetch_lidar) {
     const std::uint64_t seed = options.seed ? *options.seed : static_cast<std::uint64_t>(sim_->scenario().seed);
     rig_.cameras = select_cameras(sim_->rig(), options.cameras);
     const SensorNoiseParams& noise = sim_->scenario().noise;
@@ -66,9 +68,20 @@ class SimSource : public io::SequenceSource {
     const common::Timestamp t = tick(imu_k_, rig_.imu.rate_hz);
     return t <= sim_->end_time() ? t : kNever;
   }
+  // A scan is emitted if its whole sweep ends by the end of the run.
+  bool sweep_fits(common::Timestamp t) const {
+    return t + common::from_seconds(1.0 / rig_.lidar.rate_hz) <= sim_->end_time();
+  }
   common::Timestamp scan_time() const {
     const common::Timestamp t = tick(scan_k_, rig_.lidar.rate_hz);
-    return t + common::from_seconds(1.0 / rig_.lidar.rate_hz) <= sim_->end_time() ? t : kNever;
+    return sweep_fits(t) ? t : kNever;
+  }
+  // The starts next_scan() will cast, in order: every fitting sweep outside a dropout.
+  std::vector<common::Timestamp> cast_scan_starts() const {
+    std::vector<common::Timestamp> out;
+    for (std::int64_t k = 0; sweep_fits(tick(k, rig_.lidar.rate_hz)); ++k)
+      if (!sim_->fault_at("lidar", tick(k, rig_.lidar.rate_hz))) out.push_back(tick(k, rig_.lidar.rate_hz));
+    return out;
   }
   common::Timestamp frame_time(std::size_t i) const {
     const common::Timestamp t = tick(frame_k_[i], rig_.cameras[i].rate_hz);
@@ -89,7 +102,9 @@ class SimSource : public io::SequenceSource {
     ++scan_k_;
     if (sim_->fault_at("lidar", t)) return drop("lidar_dropped_scan");
     ++stats_.lidar_scans;
-    return lidar_->scan(t);
+    if (!prefetch_lidar_) return lidar_->scan(t);
+    if (!prefetcher_) prefetcher_ = std::make_unique<ScanPrefetcher>(*lidar_, cast_scan_starts(), kScansAhead);
+    return prefetcher_->take(t);
   }
 
   std::optional<io::Measurement> next_frame(std::size_t i) {
@@ -108,16 +123,19 @@ class SimSource : public io::SequenceSource {
       ++stats_.camera_images;
       return img;
     }
-    if (!cameras_) cameras_ = std::make_unique<CameraSynthesizer>(sim_->world(), rig_.cameras);
+    if (!cameras_)
+      cameras_ = std::make_unique<CameraSynthesizer>(sim_->world(), rig_.cameras,
+                                                     sim_->scenario().camera_texture_filter);
     // The exposure happened at t_imu = t_cam + offset (the rig's calibrated one plus the
     // scenario's injected error).
     const double offset = cam.time_offset_s + sim_->scenario().camera_time_offset_s;
     const common::Timestamp t_true = stamp + common::from_seconds(offset);
     const Eigen::Isometry3d T_world_cam = sim_->state_at(t_true).T_world_imu * cam.T_imu_cam;
-    render::CameraFrame frame = cameras_->render(i, T_world_cam);
-    img.width = frame.grey.width;
-    img.height = frame.grey.height;
-    img.pixels = std::move(frame.grey.pixels);
+    render::Image grey;
+    cameras_->render_grey(i, T_world_cam, grey);
+    img.width = grey.width;
+    img.height = grey.height;
+    img.pixels = std::move(grey.pixels);
     degraders_[i].apply(fault, img);
     ++stats_.camera_images;
     return img;
@@ -132,6 +150,8 @@ class SimSource : public io::SequenceSource {
   common::RigParams rig_;
   std::unique_ptr<ImuSynthesizer> imu_;
   std::unique_ptr<LidarSynthesizer> lidar_;
+  bool prefetch_lidar_ = true;
+  std::unique_ptr<ScanPrefetcher> prefetcher_;  // after lidar_: stops before lidar_ dies
   std::unique_ptr<CameraSynthesizer> cameras_;
   std::vector<CameraDegrader> degraders_;
   std::int64_t imu_k_ = 0, scan_k_ = 0;

@@ -51,6 +51,9 @@ class Simulation {
 struct SimOptions {
   std::string cameras = "all";          // all | none | id,id,...
   std::optional<std::uint64_t> seed;    // default: the scenario's seed
+  // Cast LiDAR scans ahead on a worker thread (started by the first scan), overlapping the
+  // cameras. The stream is the same either way (SimSource.LidarPrefetch* tests).
+  bool prefetch_lidar = true;
 };
 
 // The rig cameras a selection names (in rig order); throws std::invalid_argument on an

@@ -10,6 +10,10 @@
 #include <mutex>
 #include <thread>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
 #include "estimator/io/sequence_writer.hpp"
@@ -116,6 +120,17 @@ std::unique_ptr<io::SequenceWriter> make_writer(const SimArgs& a, const std::str
   return io::create_bag_writer(a.out + "/" + name + ".bag", rig);
 }
 
+// Every frame and scan is a 0.4-3 MB buffer that lives for one trip through the writer queue.
+// glibc serves such blocks with fresh mmaps (and trims freed heap top) by default, so each one
+// page-faults its memory in again: ~0.2 s of kernel time per simulated second. Keeping them in
+// the heap reuses the pages (measured: sys time 1.66 s -> 0.60 s for 5 s of ci_quad).
+void keep_large_buffers_in_the_heap() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 }  // namespace
 
 int run_sim(const Args& args) {
@@ -148,6 +163,7 @@ int run_sim(const Args& args) {
   if (!a.preview.empty()) write_previews(*sim, a.preview, a.preview_at_s >= 0 ? a.preview_at_s : 0.5 * scenario.duration_s);
   if (a.out.empty()) return 0;
 
+  keep_large_buffers_in_the_heap();
   const auto t0 = std::chrono::steady_clock::now();
   sim::SimOptions options;
   options.cameras = a.cameras;

@@ -122,6 +122,23 @@ TEST(SimCamera, FaultWindowsShapeTheFrames) {
   EXPECT_EQ(src->stats().dropped.at("camera_dropped_frame"), 10);
 }
 
+// The LiDAR worker casts while the cameras render: frames and scans as without it.
+TEST(SimCamera, LidarPrefetchGivesTheSameFramesAndScans) {
+  const auto rig = testing::default_rig();
+  ScenarioParams s = load_scenario("ci_quad");
+  s.duration_s = 0.35;
+  const auto sim = std::make_shared<const Simulation>(s, rig);
+  SimOptions on, off;
+  on.cameras = off.cameras = "left,right";
+  off.prefetch_lidar = false;
+  auto a = make_sim_source(sim, on), b = make_sim_source(sim, off);
+  const std::string sa = testing::serialize(*a), sb = testing::serialize(*b);
+  EXPECT_GT(sa.size(), 2u * 8u * 720u * 540u);  // frames at 0, 0.05, ..., 0.35 s
+  EXPECT_TRUE(sa == sb);
+  EXPECT_EQ(a->stats().camera_images, 16);
+  EXPECT_EQ(a->stats().lidar_scans, 3);
+}
+
 TEST(SimCamera, SameSeedSamePixels) {
   const auto rig = testing::default_rig();
   ScenarioParams s = load_scenario("ci_quad");

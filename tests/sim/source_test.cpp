@@ -16,31 +16,6 @@ ScenarioParams short_quad(double seconds) {
   return s;
 }
 
-// Every field of every measurement, as bytes: equal bytes <=> identical streams.
-std::string serialize(io::SequenceSource& src) {
-  std::string out;
-  auto put = [&](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
-  while (auto m = src.next()) {
-    const auto t = io::stamp_of(*m);
-    put(&t, sizeof t);
-    if (const auto* imu = std::get_if<common::ImuSample>(&*m)) {
-      put(imu->acc.data(), 3 * sizeof(double));
-      put(imu->gyro.data(), 3 * sizeof(double));
-    } else if (const auto* scan = std::get_if<common::LidarScan>(&*m)) {
-      for (const auto& p : scan->points) {
-        put(&p.x, 3 * sizeof(float));
-        put(&p.intensity, sizeof(float));
-        put(&p.time_offset_ns, sizeof(std::int32_t));
-        put(&p.ring, sizeof(std::uint16_t));
-      }
-    } else if (const auto* img = std::get_if<common::CameraImage>(&*m)) {
-      out += img->camera_id;
-      put(img->pixels.data(), img->pixels.size());
-    }
-  }
-  return out;
-}
-
 SimOptions no_cameras(std::optional<std::uint64_t> seed = std::nullopt) {
   SimOptions o;
   o.cameras = "none";
@@ -72,11 +47,41 @@ TEST(SimSource, SameSeedSameBytesOtherSeedOtherBytes) {
   auto a = make_sim_source(sim, no_cameras(5));
   auto b = make_sim_source(std::make_shared<const Simulation>(short_quad(0.6), rig), no_cameras(5));
   auto c = make_sim_source(sim, no_cameras(6));
-  const std::string sa = serialize(*a), sb = serialize(*b), sc = serialize(*c);
+  const std::string sa = testing::serialize(*a), sb = testing::serialize(*b), sc = testing::serialize(*c);
   EXPECT_GT(sa.size(), 100000u);
   EXPECT_EQ(std::hash<std::string>{}(sa), std::hash<std::string>{}(sb));
   EXPECT_TRUE(sa == sb);
   EXPECT_FALSE(sa == sc);
+}
+
+// The LiDAR worker thread changes nothing: the same stream with prefetching on and off, on a
+// scenario with dropped scans (the worker must skip exactly those). With a camera:
+// SimCamera.LidarPrefetchGivesTheSameFramesAndScans.
+TEST(SimSource, LidarPrefetchGivesTheSameStream) {
+  const auto rig = testing::default_rig();
+  ScenarioParams faults = load_scenario("ci_faults");
+  faults.duration_s = 3.6;  // the dropped scans start at 3.0, 3.1, 3.2 s
+  const auto sim = std::make_shared<const Simulation>(faults, rig);
+  SimOptions off = no_cameras();
+  off.prefetch_lidar = false;
+  auto a = make_sim_source(sim, no_cameras()), b = make_sim_source(sim, off);
+  const std::string sa = testing::serialize(*a), sb = testing::serialize(*b);
+  EXPECT_GT(sa.size(), 100000u);
+  EXPECT_TRUE(sa == sb);
+  EXPECT_EQ(a->stats().lidar_scans, 33);  // 36 sweeps end by 3.6 s, 3 dropped
+  EXPECT_EQ(b->stats().lidar_scans, 33);
+  EXPECT_EQ(a->stats().dropped, b->stats().dropped);
+}
+
+// A source given up mid-run (its worker blocked on a full queue) shuts down cleanly.
+TEST(SimSource, LidarPrefetchStopsWhenTheSourceIsDestroyedEarly) {
+  const auto rig = testing::default_rig();
+  auto src = make_sim_source(short_quad(3.0), rig, no_cameras());
+  int scans = 0;
+  while (auto m = src->next())
+    if (std::holds_alternative<common::LidarScan>(*m) && ++scans == 2) break;
+  EXPECT_EQ(scans, 2);
+  src.reset();  // must not hang or crash
 }
 
 TEST(SimSource, LidarAndImuFaultWindowsDropTheirData) {

@@ -40,9 +40,15 @@ void camera_frame(benchmark::State& state) {
   const auto sim = quad(3.0);
   sim::CameraSynthesizer cams(sim->world(), sim->rig().cameras);
   std::int64_t k = 0;
+  render::Image grey;
   for (auto _ : state) {
     const auto T = sim->state_at(common::from_seconds(0.05 * (k++ % 40))).T_world_imu * sim->rig().cameras[0].T_imu_cam;
-    benchmark::DoNotOptimize(cams.render(0, T));
+    if (state.range(0) == 0) {
+      cams.render_grey(0, T, grey);  // what the sequence streams carry
+      benchmark::DoNotOptimize(grey.pixels.data());
+    } else {
+      benchmark::DoNotOptimize(cams.render(0, T));  // grey + depth (previews, tests)
+    }
   }
 }
 
@@ -76,7 +82,7 @@ void second(benchmark::State& state) {
 }
 
 BENCHMARK(lidar_scan)->Name("sim/lidar_scan_64x1024")->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(camera_frame)->Name("sim/camera_frame_720x540")->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(camera_frame)->Name("sim/camera_frame_720x540")->ArgName("with_depth")->Arg(0)->Arg(1)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(camera_noise)->Name("sim/camera_noise_720x540")->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(imu_second)->Name("sim/imu_200_samples")->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(second)->Name("sim/second")->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime();
