@@ -107,12 +107,15 @@ class IkdTree final : public NearestNeighborMap {
 
   void order_batch(const PointVector& points);
   void insert_downsampled(const Point& p);
-  bool insert_indexed(const Point& p);
+  bool insert_indexed(const Point& p, std::uint64_t packed);
   void insert_point(const Point& p, Node** start);
   void insert_batch();
   void insert_range(Node** slot, Point* first, Point* last, bool check);
   Node* find_with_path(Node* n, const Point& q);
   bool replace_in_place(const Point& old_point, const Point& p);
+  bool replace_found(Node* n, const std::vector<Node*>& path, const Point& old_point,
+                     const Point& p);
+  void replace_batch();
   std::size_t erase_point(Node** slot, const Point& p);
   std::size_t erase_box(Node** slot, const Box& box);
   void note_entry(Node* n, OpKind kind, const Point& a, const Point& b);
@@ -129,6 +132,7 @@ class IkdTree final : public NearestNeighborMap {
   void trim_pool();
   void splice_background();
   void flatten(const Node* n, PointVector& out) const;
+  void flatten_and_release(Node* n, PointVector& out);
   void downsample(PointVector& points) const;
 
   IkdTreeParams params_;
@@ -146,12 +150,26 @@ class IkdTree final : public NearestNeighborMap {
   // Scratch reused across calls (no allocation per update in steady state).
   std::vector<Node*> path_;
   std::vector<Node*> stack_;
+  std::vector<std::pair<Node*, bool>> release_stack_;  // node, inside an all-deleted subtree
   PointVector scratch_points_;
   PointVector voxel_points_;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order_;  // batch in Z-order
+  struct Ordered {
+    std::uint64_t code;    // Z-order of the point's voxel
+    std::uint64_t packed;  // its VoxelIndex key, or kUnpacked
+    std::uint32_t index;   // in the caller's batch
+  };
+  static constexpr std::uint64_t kUnpacked = ~std::uint64_t{0};
+  std::vector<Ordered> order_, order_scratch_;  // batch in Z-order
   PointVector batch_;                       // points of new voxels, inserted together
   std::vector<std::uint64_t> batch_keys_;   // their packed voxel keys (index path)
   std::vector<Candidate> batch_candidates_; // subtrees the batch left unbalanced
+  struct Replacement {
+    Point old_point, new_point;
+    std::uint64_t key;
+  };
+  std::vector<Replacement> replacements_;   // voxels whose point gets nearer its centre
+  std::vector<std::size_t> replace_failed_; // ... that the interleaved descents left over
+  std::vector<std::vector<Node*>> lane_paths_;
 };
 
 }  // namespace emvlio::map

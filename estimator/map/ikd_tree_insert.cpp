@@ -2,6 +2,7 @@
 // of a voxel's point, and the batch insert of a scan's new points (one partitioned descent,
 // balance checked once per batch). Deletes and rebuilds: ikd_tree.cpp, ikd_tree_rebuild.cpp.
 #include <algorithm>
+#include <array>
 
 #include "estimator/map/ikd_tree.hpp"
 #include "estimator/map/voxel.hpp"
@@ -21,6 +22,20 @@ std::uint64_t spread_bits(std::int64_t v) {
   x = (x | x << 2) & 0x1249249249249249ULL;
   return x;
 }
+// Stable LSD radix sort by code, one byte per pass; passes where every code has the same byte
+// are skipped (a scan spans few high bits). Same order as std::sort on (code, index).
+template <class T>
+void radix_sort_by_code(std::vector<T>& a, std::vector<T>& scratch) {
+  scratch.resize(a.size());
+  for (int shift = 0; shift < 64 && a.size() > 1; shift += 8) {
+    std::array<std::size_t, 257> start{};
+    for (const T& e : a) ++start[((e.code >> shift) & 255u) + 1];
+    if (start[((a[0].code >> shift) & 255u) + 1] == a.size()) continue;
+    for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+    for (const T& e : a) scratch[start[(e.code >> shift) & 255u]++] = e;
+    a.swap(scratch);
+  }
+}
 }  // namespace
 
 // Visits the batch in Z-order of its voxels: consecutive searches then share their paths
@@ -32,42 +47,44 @@ void IkdTree::order_batch(const PointVector& points) {
   order_.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const VoxelKey k = voxel_key(points[i], cell);
+    const auto packed = voxel_ > 0.f ? detail::VoxelIndex::pack(k) : std::nullopt;
     order_[i] = {spread_bits(k.x) | spread_bits(k.y) << 1 | spread_bits(k.z) << 2,
-                 static_cast<std::uint32_t>(i)};
+                 packed ? *packed : kUnpacked, static_cast<std::uint32_t>(i)};
   }
-  std::sort(order_.begin(), order_.end());
+  radix_sort_by_code(order_, order_scratch_);
 }
 
-// New voxels (and replacements that cannot be done in place) are collected in batch_ and
-// inserted together at the end; replacements in place happen on the way.
+// Three phases: each point is decided by the voxel index (kept, replacing, or new); the
+// replacements are then done in place with interleaved descents; the new voxels (and any
+// replacement that could not be done in place) are inserted as one batch.
 void IkdTree::insert(const PointVector& points) {
   detail::check_finite(points, "insert");
   poll_background();
   order_batch(points);
   batch_.clear();
   batch_keys_.clear();
+  replacements_.clear();
   const bool indexed = voxel_ > 0.f && params_.voxel_index;
   constexpr std::size_t kAhead = 8;  // probes in flight while one point is decided
   for (std::size_t i = 0; i < order_.size(); ++i) {
-    if (indexed && i + kAhead < order_.size())
-      if (const auto k = detail::VoxelIndex::pack(voxel_key(points[order_[i + kAhead].second], voxel_)))
-        index_.prefetch(*k);
-    const Point& p = points[order_[i].second];
+    if (indexed && i + kAhead < order_.size() && order_[i + kAhead].packed != kUnpacked)
+      index_.prefetch(order_[i + kAhead].packed);
+    const Point& p = points[order_[i].index];
     if (voxel_ <= 0.f)
       batch_.push_back(p);
-    else if (!indexed || !insert_indexed(p))
+    else if (!indexed || !insert_indexed(p, order_[i].packed))
       insert_downsampled(p);
   }
+  replace_batch();
   insert_batch();
 }
 
 // The downsampling decision from the voxel index: one probe; the tree is descended only to
 // replace. Returns false for voxels the index cannot hold (then the box search runs).
-bool IkdTree::insert_indexed(const Point& p) {
-  const VoxelKey key = voxel_key(p, voxel_);
-  const auto packed = detail::VoxelIndex::pack(key);
-  if (!packed) return false;
-  const Point c = voxel_center(key, voxel_);
+bool IkdTree::insert_indexed(const Point& p, std::uint64_t key) {
+  if (key == kUnpacked) return false;
+  const std::uint64_t* packed = &key;
+  const Point c = voxel_center(voxel_key(p, voxel_), voxel_);
   if (!batch_keys_.empty() && batch_keys_.back() == *packed) {  // new in this batch
     if (closer_to_center(p, batch_.back(), c)) {
       batch_.back() = p;
@@ -87,16 +104,94 @@ bool IkdTree::insert_indexed(const Point& p) {
     return true;
   }
   ++stats_.downsample_replaced;
-  const Point previous = *old;
+  if (!replacements_.empty() && replacements_.back().key == *packed)
+    replacements_.back().new_point = p;  // the voxel's point in the tree is still the first's
+  else
+    replacements_.push_back({*old, p, *packed});
   index_.set(*packed, p);
-  if (!replace_in_place(previous, p)) {
+  return true;
+}
+
+// The replacements' descents are memory-bound (a cache miss per level below the hot top of
+// the tree), so kLanes of them advance together, one level per turn, each prefetching its
+// next node while the others work. A descent follows the split planes only; a tie with a
+// plane (the point could be on either side) and any replacement that cannot stay in place
+// are finished one by one afterwards (recursive search; delete + batch insert).
+void IkdTree::replace_batch() {
+  constexpr std::size_t kLanes = 8;
+  struct Lane {
+    std::size_t job = 0;
+    Node* node = nullptr;
+    bool active = false;
+  };
+  std::array<Lane, kLanes> lanes;
+  lane_paths_.resize(kLanes);
+  replace_failed_.clear();
+  std::size_t next = 0, active = 0;
+  auto start = [&](std::size_t i) {
+    lanes[i].active = next < replacements_.size();
+    if (!lanes[i].active) return;
+    lanes[i].job = next++;
+    lanes[i].node = root_;
+    lane_paths_[i].clear();
+    ++active;
+  };
+  for (std::size_t i = 0; i < kLanes; ++i) start(i);
+  while (active > 0) {
+    for (std::size_t i = 0; i < kLanes; ++i) {
+      Lane& l = lanes[i];
+      if (!l.active) continue;
+      const Replacement& r = replacements_[l.job];
+      Node* n = l.node;
+      bool done = true;
+      if (!n || r.old_point[n->axis] == n->split) {
+        replace_failed_.push_back(l.job);
+      } else if (!n->deleted && n->point == r.old_point) {
+        if (!replace_found(n, lane_paths_[i], r.old_point, r.new_point))
+          replace_failed_.push_back(l.job);
+      } else {
+        lane_paths_[i].push_back(n);
+        l.node = r.old_point[n->axis] < n->split ? n->left : n->right;
+        __builtin_prefetch(l.node);
+        done = false;
+      }
+      if (done) {
+        --active;
+        start(i);
+      }
+    }
+  }
+  for (std::size_t job : replace_failed_) {
+    const Replacement& r = replacements_[job];
+    if (replace_in_place(r.old_point, r.new_point)) continue;
     path_.clear();
     inside_target_ = false;
-    erase_point(&root_, previous);
+    erase_point(&root_, r.old_point);
     rebuild_candidate();
-    batch_.push_back(p);
-    batch_keys_.push_back(*packed);
+    batch_.push_back(r.new_point);
   }
+}
+
+// Writes p into n (found at the end of path, root first) if p lies on the same side of
+// every plane on the path; the boxes on the path only grow (they stay containing).
+bool IkdTree::replace_found(Node* n, const std::vector<Node*>& path, const Point& old_point,
+                            const Point& p) {
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Node* a = path[i];
+    const Node* child = i + 1 < path.size() ? path[i + 1] : n;
+    if (child == a->left ? p[a->axis] > a->split : p[a->axis] < a->split) return false;
+  }
+  if (pending_ && (n == pending_->old_root ||
+                   std::find(path.begin(), path.end(), pending_->old_root) != path.end()))
+    pending_->log.push_back({OpKind::kReplace, old_point, p});
+  n->point = p;
+  n->box_min = n->box_min.cwiseMin(p);
+  n->box_max = n->box_max.cwiseMax(p);
+  for (Node* a : path) {
+    a->box_min = a->box_min.cwiseMin(p);
+    a->box_max = a->box_max.cwiseMax(p);
+  }
+  if (!in_replay_) ++stats_.replaced_in_place;  // replays repeat a replacement already counted
   return true;
 }
 
@@ -158,19 +253,8 @@ bool IkdTree::replace_in_place(const Point& old_point, const Point& p) {
   path_.clear();
   Node* n = find_with_path(root_, old_point);
   if (!n) return false;
-  for (std::size_t i = 0; i + 1 < path_.size(); ++i) {
-    const Node* a = path_[i];
-    if (path_[i + 1] == a->left ? p[a->axis] > a->split : p[a->axis] < a->split) return false;
-  }
-  if (pending_ && std::find(path_.begin(), path_.end(), pending_->old_root) != path_.end())
-    pending_->log.push_back({OpKind::kReplace, old_point, p});
-  n->point = p;
-  for (Node* a : path_) {
-    a->box_min = a->box_min.cwiseMin(p);
-    a->box_max = a->box_max.cwiseMax(p);
-  }
-  if (!in_replay_) ++stats_.replaced_in_place;  // replays repeat a replacement already counted
-  return true;
+  path_.pop_back();  // n itself
+  return replace_found(n, path_, old_point, p);
 }
 
 // Inserts batch_ in one descent: the points are partitioned by each node's plane, counts and

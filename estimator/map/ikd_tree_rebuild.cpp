@@ -95,10 +95,25 @@ void IkdTree::flatten(const Node* n, PointVector& out) const {
   }
 }
 
+// The same, releasing the subtree's nodes to the pool on the way (one walk instead of two).
+// Below an all-deleted node (possibly only labelled so) nothing is valid.
+void IkdTree::flatten_and_release(Node* n, PointVector& out) {
+  release_stack_.clear();
+  if (n) release_stack_.push_back({n, false});
+  while (!release_stack_.empty()) {
+    const auto [m, dead_above] = release_stack_.back();
+    release_stack_.pop_back();
+    const bool dead = dead_above || m->invalid == m->size;
+    if (!dead && !m->deleted) out.push_back(m->point);
+    if (m->right) release_stack_.push_back({m->right, dead});
+    if (m->left) release_stack_.push_back({m->left, dead});
+    pool_.release(m);
+  }
+}
+
 void IkdTree::rebuild_sync(Node** slot) {
   scratch_points_.clear();
-  flatten(*slot, scratch_points_);
-  pool_.release_subtree(*slot, stack_);
+  flatten_and_release(*slot, scratch_points_);
   *slot = detail::build_balanced(scratch_points_.data(),
                                  scratch_points_.data() + scratch_points_.size(), pool_, voxel_);
   ++stats_.sync_rebuilds;
