@@ -75,12 +75,20 @@ bool CameraDegrader::apply(const FaultParams* fault, common::CameraImage& image)
   // (the table is longer than a frame, so no pattern repeats within one image).
   const std::size_t offset = static_cast<std::size_t>(rng_() % kNoiseTableSize);
   const std::size_t n = image.pixels.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    double g = image.pixels[i];
-    if (kind == FaultKind::kSaturated) g = 3.0 * g + 120.0;  // strong light: washed out
-    if (kind == FaultKind::kBlack) g = 18.0;                 // a wall right in front of the lens
-    g += pixel_noise_ * noise_[(offset + i) % kNoiseTableSize];
-    image.pixels[i] = static_cast<std::uint8_t>(std::clamp(g + 0.5, 0.0, 255.0));
+  const double a = kind == FaultKind::kSaturated ? 3.0 : kind == FaultKind::kBlack ? 0.0 : 1.0;
+  const double b = kind == FaultKind::kSaturated ? 120.0 : kind == FaultKind::kBlack ? 18.0 : 0.0;
+  // g' = a g + b: saturated (strong light: washed out) 3g + 120, black (a wall right in front
+  // of the lens) 18; then the noise. The window wraps around the table end at most once, so
+  // the loop runs in (at most) two straight pieces instead of a modulo per pixel.
+  std::size_t i = 0;
+  while (i < n) {
+    const std::size_t start = (offset + i) % kNoiseTableSize;
+    const std::size_t stop = std::min(n, i + (kNoiseTableSize - start));
+    const float* noise = noise_.data() + start;
+    for (std::size_t j = 0; i < stop; ++i, ++j) {
+      const double g = a * image.pixels[i] + b + pixel_noise_ * noise[j];
+      image.pixels[i] = static_cast<std::uint8_t>(std::clamp(g + 0.5, 0.0, 255.0));
+    }
   }
   last_ = image.pixels;
   return true;

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "sim/camera_synth.hpp"
+#include "sim/preview.hpp"
+#include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "sim_test_util.hpp"
 
@@ -137,6 +139,27 @@ TEST(SimCamera, LidarPrefetchGivesTheSameFramesAndScans) {
   EXPECT_TRUE(sa == sb);
   EXPECT_EQ(a->stats().camera_images, 16);
   EXPECT_EQ(a->stats().lidar_scans, 3);
+}
+
+// The cheaper texture filter changes the frames only slightly: mip-nearest against trilinear
+// on the noiseless quad (the scenario key reaches the renderer, and the images stay alike).
+TEST(SimCamera, MipmapNearestFramesStayCloseToTrilinear) {
+  const auto rig = testing::default_rig();
+  ScenarioParams s = load_scenario("ci_quad", {{"camera_texture_filter", "trilinear"}});
+  EXPECT_EQ(s.camera_texture_filter, CameraTextureFilter::kTrilinear);
+  const Simulation tri(s, rig);
+  s.camera_texture_filter = CameraTextureFilter::kMipmapNearest;
+  const Simulation near(s, rig);
+  const auto a = camera_frames(tri, common::from_seconds(4.0)), b = camera_frames(near, common::from_seconds(4.0));
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), 3u);
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a[c].pixels.size(); ++i) sum += std::abs(a[c].pixels[i] - b[c].pixels[i]);
+    const double mean = sum / static_cast<double>(a[c].pixels.size());
+    EXPECT_GT(mean, 0.0) << "camera " << c << ": the filter did not reach the renderer";
+    EXPECT_LT(mean, 2.0) << "camera " << c;
+  }
 }
 
 TEST(SimCamera, SameSeedSamePixels) {

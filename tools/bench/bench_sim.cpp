@@ -1,6 +1,6 @@
 // emvlio bench sim: what the simulator costs per sensor and per simulated second (the
-// real-time factor of `emvlio sim` is 1 s divided by the sim/second/* times). CPU is the
-// whole process (the LiDAR helper thread and llvmpipe's raster threads included).
+// real-time factor of `emvlio sim` is 1 s divided by the sim/second/* wall times). CPU is the
+// whole process (the LiDAR worker and helper threads and llvmpipe's raster threads included).
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -36,18 +36,21 @@ void lidar_scan(benchmark::State& state) {
   state.counters["rays/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 65536.0, benchmark::Counter::kIsRate);
 }
 
+// Arg 0: what the streams carry (grey only, the scenario default mipmap_nearest); 1: grey
+// only, trilinear; 2: grey + depth, trilinear (render(): previews, tests; the old stream path).
 void camera_frame(benchmark::State& state) {
   const auto sim = quad(3.0);
-  sim::CameraSynthesizer cams(sim->world(), sim->rig().cameras);
+  const auto filter = state.range(0) == 0 ? sim::CameraTextureFilter::kMipmapNearest : sim::CameraTextureFilter::kTrilinear;
+  sim::CameraSynthesizer cams(sim->world(), sim->rig().cameras, filter);
   std::int64_t k = 0;
   render::Image grey;
   for (auto _ : state) {
     const auto T = sim->state_at(common::from_seconds(0.05 * (k++ % 40))).T_world_imu * sim->rig().cameras[0].T_imu_cam;
-    if (state.range(0) == 0) {
-      cams.render_grey(0, T, grey);  // what the sequence streams carry
+    if (state.range(0) < 2) {
+      cams.render_grey(0, T, grey);
       benchmark::DoNotOptimize(grey.pixels.data());
     } else {
-      benchmark::DoNotOptimize(cams.render(0, T));  // grey + depth (previews, tests)
+      benchmark::DoNotOptimize(cams.render(0, T));
     }
   }
 }
@@ -68,11 +71,14 @@ void imu_second(benchmark::State& state) {
     for (int i = 0; i < 200; ++i) benchmark::DoNotOptimize(imu.sample(5'000'000 * k++));
 }
 
-// One simulated second of everything (IMU, 10 scans, state.range(0) cameras at 20 Hz).
+// One simulated second of everything (IMU, 10 scans, state.range(0) cameras at 20 Hz), the
+// LiDAR cast ahead on its worker thread (state.range(1) = 1) or inline (0): the worker
+// lowers the wall time, not the CPU.
 void second(benchmark::State& state) {
   const auto sim = quad(1.0);
   sim::SimOptions o;
   o.cameras = state.range(0) == 0 ? "none" : state.range(0) == 1 ? "front" : "all";
+  o.prefetch_lidar = state.range(1) == 1;
   for (auto _ : state) {
     auto src = sim::make_sim_source(sim, o);
     std::size_t n = 0;
@@ -82,10 +88,10 @@ void second(benchmark::State& state) {
 }
 
 BENCHMARK(lidar_scan)->Name("sim/lidar_scan_64x1024")->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(camera_frame)->Name("sim/camera_frame_720x540")->ArgName("with_depth")->Arg(0)->Arg(1)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(camera_frame)->Name("sim/camera_frame_720x540")->ArgName("mode")->Arg(0)->Arg(1)->Arg(2)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(camera_noise)->Name("sim/camera_noise_720x540")->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(imu_second)->Name("sim/imu_200_samples")->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(second)->Name("sim/second")->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime();
+BENCHMARK(second)->Name("sim/second")->ArgNames({"cameras", "prefetch"})->Args({0, 1})->Args({1, 1})->Args({3, 0})->Args({3, 1})->Unit(benchmark::kMillisecond)->Iterations(3)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace
 
