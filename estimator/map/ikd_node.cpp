@@ -64,10 +64,38 @@ bool acceptable(std::ptrdiff_t left, std::ptrdiff_t n) {
   return static_cast<double>(std::max(left, n - 1 - left)) <= limit;
 }
 
+// Large ranges (beyond the caches) are bound by passes over memory: the median is estimated
+// from an evenly strided sample (the points come from a tree walk, so the sample spreads over
+// the subtree; deterministic), snapped to a voxel face, and the range is partitioned once.
+// Nullptr when the estimate does not split within acceptable() (then the exact path runs).
+constexpr std::ptrdiff_t kSampledFrom = 4096;
+Point* split_sampled(Point* first, Point* last, int axis, float voxel, float& split) {
+  const std::ptrdiff_t n = last - first;
+  constexpr std::ptrdiff_t kSamples = 511;
+  std::array<float, kSamples> sample;
+  const std::ptrdiff_t stride = n / kSamples;
+  for (std::ptrdiff_t i = 0; i < kSamples; ++i)
+    sample[static_cast<std::size_t>(i)] = first[i * stride][axis];
+  std::nth_element(sample.begin(), sample.begin() + kSamples / 2, sample.end());
+  const float median = sample[kSamples / 2];
+  const float lower = voxel > 0.f ? std::floor(median / voxel) * voxel : median;
+  for (const float plane : {lower, lower + voxel}) {
+    Point* p = partition_below(first, last, axis, plane);  // [first, p) < plane <= [p, last)
+    if (p != last && acceptable(p - first, n)) {
+      split = plane;
+      return p;
+    }
+    if (voxel <= 0.f) break;
+  }
+  return nullptr;
+}
+
 // Splits [first, last) at the median on axis: returns the node's element, with [first, node)
 // <= split <= (node, last). With a voxel, the plane then moves to the lower (or upper) face of
 // the median's voxel if balance allows (returns nullptr if neither face does).
 Point* split_range(Point* first, Point* last, int axis, float voxel, float& split) {
+  if (last - first >= kSampledFrom)
+    if (Point* node = split_sampled(first, last, axis, voxel, split)) return node;
   Point* mid = first + (last - first) / 2;
   select_kth(first, last, mid - first, axis);
   split = (*mid)[axis];
@@ -109,8 +137,16 @@ std::array<int, 3> axes_by_extent(const Point* first, const Point* last) {
 
 // The widest axis whose median voxel face splits in balance; if none does (a wall across a
 // ground, ...), the widest axis at the median's own coordinate: balance comes first.
-Node* build_range(Point* first, Point* last, NodePool& pool, float voxel) {
+Node* build_range(Point* first, Point* last, NodePool& pool, float voxel, int parent_axis) {
   if (first == last) return nullptr;
+  Node* n = pool.allocate();
+  *n = Node{};
+  if (last - first == 1) {  // half the nodes are leaves: no extent, no selection
+    n->point = n->box_min = n->box_max = *first;
+    n->axis = static_cast<std::uint32_t>((parent_axis + 1) % 3);
+    n->split = leaf_split(*first, static_cast<int>(n->axis), voxel);
+    return n;
+  }
   const std::array<int, 3> axes = axes_by_extent(first, last);
   float split = 0.f;
   int axis = axes[0];
@@ -121,13 +157,11 @@ Node* build_range(Point* first, Point* last, NodePool& pool, float voxel) {
     axis = axes[0];
     mid = split_range(first, last, axis, 0.f, split);
   }
-  Node* n = pool.allocate();
-  *n = Node{};
   n->point = *mid;
   n->axis = static_cast<std::uint32_t>(axis);
   n->split = split;
-  n->left = build_range(first, mid, pool, voxel);
-  n->right = build_range(mid + 1, last, pool, voxel);
+  n->left = build_range(first, mid, pool, voxel, axis);
+  n->right = build_range(mid + 1, last, pool, voxel, axis);
   pull_up(n);
   return n;
 }
@@ -263,6 +297,6 @@ std::size_t NodePool::memory_bytes() const {
 }
 
 Node* build_balanced(Point* first, Point* last, NodePool& pool, float voxel) {
-  return build_range(first, last, pool, voxel);
+  return build_range(first, last, pool, voxel, 2);
 }
 }  // namespace emvlio::map::detail
