@@ -13,11 +13,20 @@ constexpr double kPi = 3.14159265358979323846;
 LidarSynthesizer::LidarSynthesizer(const Trajectory& trajectory, const RayCaster& caster,
                                    const common::LidarParams& lidar,
                                    const SensorNoiseParams& noise, std::uint64_t seed)
-    : trajectory_(trajectory), caster_(caster), lidar_(lidar), noise_(noise),
-      elevations_(lidar.ring_elevations_rad()), rng_(seed) {
+    : trajectory_(trajectory), caster_(caster), lidar_(lidar), noise_(noise), rng_(seed) {
+  const std::vector<double> elevations = lidar.ring_elevations_rad();
+  std::vector<Eigen::Vector2d> azimuth_cos_sin;
   for (int c = 0; c < lidar_.columns; ++c) {
     const double az = kPi - 2.0 * kPi * c / lidar_.columns;
-    azimuth_cos_sin_.emplace_back(std::cos(az), std::sin(az));
+    azimuth_cos_sin.emplace_back(std::cos(az), std::sin(az));
+  }
+  rays_.reserve(static_cast<std::size_t>(lidar_.rings) * static_cast<std::size_t>(lidar_.columns));
+  for (int r = 0; r < lidar_.rings; ++r) {
+    const double el = elevations[static_cast<std::size_t>(r)];
+    for (int c = 0; c < lidar_.columns; ++c) {
+      const Eigen::Vector2d& cs = azimuth_cos_sin[static_cast<std::size_t>(c)];
+      rays_.emplace_back(std::cos(el) * cs.x(), std::cos(el) * cs.y(), std::sin(el));
+    }
   }
 }
 
@@ -27,9 +36,8 @@ std::int32_t LidarSynthesizer::column_offset_ns(int c) const {
 }
 
 Eigen::Vector3d LidarSynthesizer::ray(int ring, int column) const {
-  const double el = elevations_[static_cast<std::size_t>(ring)];
-  const Eigen::Vector2d& cs = azimuth_cos_sin_[static_cast<std::size_t>(column)];
-  return {std::cos(el) * cs.x(), std::cos(el) * cs.y(), std::sin(el)};
+  return rays_[static_cast<std::size_t>(ring) * static_cast<std::size_t>(lidar_.columns) +
+               static_cast<std::size_t>(column)];
 }
 
 RayResult LidarSynthesizer::shoot(const Eigen::Isometry3d& T_world_lidar, int r, int c,
@@ -62,13 +70,15 @@ common::LidarScan LidarSynthesizer::scan(common::Timestamp start) {
   // below may run on two threads and still give the same bytes.
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::normal_distribution<double> N(0.0, 1.0);
-  std::vector<RayDraws> draws(static_cast<std::size_t>(rings) * static_cast<std::size_t>(cols));
+  std::vector<RayDraws>& draws = draws_;
+  draws.resize(static_cast<std::size_t>(rings) * static_cast<std::size_t>(cols));
   for (int c = 0; c < cols; ++c)
     for (int r = 0; r < rings; ++r) {
       RayDraws& d = draws[cell(r, c)];
       d.spurious = U(rng_), d.drop = U(rng_), d.range = U(rng_), d.gauss = N(rng_);
     }
-  std::vector<RayResult> grid(draws.size());
+  std::vector<RayResult>& grid = grid_;
+  grid.resize(draws.size());  // every cell is written below
   auto cast_columns = [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) {
       const double t = common::to_seconds(start + column_offset_ns(c));

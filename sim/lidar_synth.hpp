@@ -52,9 +52,10 @@ class LidarSynthesizer {
   const RayCaster& caster_;
   common::LidarParams lidar_;
   SensorNoiseParams noise_;
-  std::vector<double> elevations_;
-  std::vector<Eigen::Vector2d> azimuth_cos_sin_;
+  std::vector<Eigen::Vector3d> rays_;  // ray(r, c) at r * columns + c, computed once
   std::mt19937_64 rng_;
+  std::vector<RayDraws> draws_;    // per-scan scratch, reused (2 MB at 64 x 1024)
+  std::vector<RayResult> grid_;
 };
 
 }  // namespace emvlio::sim
