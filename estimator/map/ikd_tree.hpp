@@ -68,7 +68,8 @@ class IkdTree final : public NearestNeighborMap {
   std::size_t memory_bytes() const override;
   // Sorted by coordinates, so identical maps give identical bytes.
   PointVector points() const override;
-  // Of the valid points; empty when the tree is.
+  // Contains every valid point: exact after a build, deletes and rebuilds, up to a voxel
+  // larger after in-place replacements (boxes only grow there); empty when the tree is.
   Box bounding_box() const;
 
   // Waits for a background rebuild in flight and swaps it in (tests, shutdown, timing).
