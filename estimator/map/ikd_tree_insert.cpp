@@ -118,7 +118,7 @@ bool IkdTree::insert_indexed(const Point& p, std::uint64_t key) {
 // plane (the point could be on either side) and any replacement that cannot stay in place
 // are finished one by one afterwards (recursive search; delete + batch insert).
 void IkdTree::replace_batch() {
-  constexpr std::size_t kLanes = 8;
+  constexpr std::size_t kLanes = 16;
   struct Lane {
     std::size_t job = 0;
     Node* node = nullptr;
