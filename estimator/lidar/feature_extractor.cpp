@@ -27,6 +27,16 @@ void FeatureExtractor::gather(const RangeImage& image, const NoiseRemoval& kept)
   }
 }
 
+// The curvature compares a point with its +-5 neighbours along the ring, which is only a
+// surface property when they are neighbouring beams. Across a gap of missing returns (grazing
+// dropouts, removed noise) the window spans a wide arc and the "curvature" measures the gap:
+// such edges move with the sensor (in a corridor they sit where the walls turn grazing) and
+// hold scan matching back along the corridor, so they are not candidates.
+bool FeatureExtractor::window_is_contiguous(std::size_t i) const {
+  const int span = column_[i + kHalfWindow] - column_[i - kHalfWindow];  // columns rise along a ring
+  return span <= static_cast<int>(2 * kHalfWindow) + params_.occlusion_max_column_gap;
+}
+
 void FeatureExtractor::compute_curvature() {
   const std::size_t n = points_.size();
   curvature_.assign(n, 0.f);
@@ -35,7 +45,7 @@ void FeatureExtractor::compute_curvature() {
   for (std::size_t ring = 0; ring < ring_begin_.size(); ++ring) {
     const std::size_t b = ring_begin_[ring], e = ring_end_[ring];
     for (std::size_t i = b; i < e; ++i) {
-      if (i < b + kHalfWindow || i + kHalfWindow >= e) {
+      if (i < b + kHalfWindow || i + kHalfWindow >= e || !window_is_contiguous(i)) {
         picked_[i] = 1;  // no full window: never a feature candidate (still planar)
         continue;
       }
@@ -126,7 +136,21 @@ void FeatureExtractor::extract(const RangeImage& image, const NoiseRemoval& kept
       (label_[i] == 1 ? edges_raw_ : planar_raw_).push_back(R * points_[i] + t);
   }
   voxel_.apply(edges_raw_, static_cast<float>(params_.edge_leaf_m), out.edges);
-  voxel_.apply(planar_raw_, static_cast<float>(params_.planar_leaf_m), out.planar);
+  downsample_planar(out);
+}
+
+// The planar leaf, halved while the scene is too sparse for it (FeatureParams).
+void FeatureExtractor::downsample_planar(FeatureCloud& out) {
+  planar_leaf_used_ = params_.planar_leaf_m;
+  voxel_.apply(planar_raw_, static_cast<float>(planar_leaf_used_), out.planar);
+  const auto enough = static_cast<std::size_t>(params_.min_feature_points);
+  for (int k = 0; k < params_.max_planar_leaf_halvings && planar_leaf_used_ > 0.0 &&
+                  out.edges.size() + out.planar.size() < enough &&
+                  out.planar.size() < planar_raw_.size();
+       ++k) {
+    planar_leaf_used_ *= 0.5;
+    voxel_.apply(planar_raw_, static_cast<float>(planar_leaf_used_), out.planar);
+  }
 }
 
 }  // namespace emvlio::lidar

@@ -41,13 +41,17 @@ class FeatureExtractor {
   // Before downsampling, of the last extract() (for stats and tests).
   std::size_t edge_candidates() const { return edges_raw_.size(); }
   std::size_t planar_candidates() const { return planar_raw_.size(); }
+  // The planar voxel leaf the last extract() used (planar_leaf_m, or a halving of it).
+  double planar_leaf_used() const { return planar_leaf_used_; }
 
  private:
   void gather(const RangeImage& image, const NoiseRemoval& kept);
   void compute_curvature();
+  bool window_is_contiguous(std::size_t i) const;
   void mark_unreliable();
   void select_in_ring(std::size_t begin, std::size_t end);
   void mark_neighbours(std::size_t i);
+  void downsample_planar(FeatureCloud& out);
 
   FeatureParams params_;
   // The kept pixels ring by ring (columns ascending), with per-ring [begin, end).
@@ -61,6 +65,7 @@ class FeatureExtractor {
   std::vector<std::uint32_t> order_;
   PointVector edges_raw_, planar_raw_;
   VoxelFilter voxel_;
+  double planar_leaf_used_ = 0.0;
 };
 
 }  // namespace emvlio::lidar

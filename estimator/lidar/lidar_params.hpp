@@ -78,6 +78,12 @@ struct FeatureParams {
   double parallel_beam_ratio = 0.02;  // |dr| > ratio * r to both sides: beam parallel to surface
   double edge_leaf_m = 0.2;         // voxel size of the edge cloud (0: none)
   double planar_leaf_m = 0.4;       // voxel size of the planar cloud (0: none)
+  // Sparse scenes (a narrow corridor sees a few metres of wall) leave too few features at a
+  // leaf sized for open ones: while fewer than min_feature_points edge + planar points
+  // survive, the planar cloud is filtered again at half the leaf, at most
+  // max_planar_leaf_halvings times (0 disables).
+  int min_feature_points = 1500;
+  int max_planar_leaf_halvings = 2;
 
   template <class V>
   void visit(V& v) {
@@ -91,6 +97,8 @@ struct FeatureParams {
     v.field("parallel_beam_ratio", parallel_beam_ratio, common::Limits<double>{0.0, 1.0});
     v.field("edge_leaf_m", edge_leaf_m, common::Limits<double>{0.0, 10.0});
     v.field("planar_leaf_m", planar_leaf_m, common::Limits<double>{0.0, 10.0});
+    v.field("min_feature_points", min_feature_points, common::Limits<int>{0, 10000000});
+    v.field("max_planar_leaf_halvings", max_planar_leaf_halvings, common::Limits<int>{0, 8});
   }
 };
 

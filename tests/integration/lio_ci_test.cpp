@@ -46,19 +46,12 @@ TEST_P(LioCi, AccurateWithoutDivergence) {
   expect_good_run(run_lio_scenario(GetParam()), GetParam());
 }
 
+// ci_corridor is the LiDAR-degenerate one: a smooth 3 m wide corridor where only the end walls,
+// 50-70 m away, say where along it the sensor is. It holds the bound because sparse scenes get
+// a finer planar leaf (lidar.features.min_feature_points): at the 0.8 m leaf only ~1k features
+// survive and simulator seeds 3-6 gave 0.03-0.21 m (0.04-0.047 m with it).
 INSTANTIATE_TEST_SUITE_P(Scenarios, LioCi,
-                         ::testing::Values("ci_quad", "ci_fast_turns", "ci_faults"));
-
-// ci_corridor is LiDAR-degenerate by design (a smooth 3 m wide corridor: nothing fixes the
-// motion along it but the IMU); it is the VIO's scenario. LIO only must survive it: every scan
-// processed, finite poses, no crash. Its ATE is printed, not bounded.
-TEST(LioCiCorridor, SurvivesTheDegenerateCorridor) {
-  const LioScenarioRun r = run_lio_scenario("ci_corridor");
-  std::printf("ci_corridor (LIO only, degenerate): ATE RMSE %.3f m, %lld scans\n",
-              r.evaluation.ape.rmse, static_cast<long long>(r.run.counters.scans_processed));
-  EXPECT_GT(r.run.counters.scans_processed, 90);
-  for (const auto& p : r.run.trajectory) ASSERT_TRUE(p.T_world_body.matrix().allFinite());
-}
+                         ::testing::Values("ci_quad", "ci_fast_turns", "ci_faults", "ci_corridor"));
 
 TEST(LioCiDeterminism, SameInputGivesIdenticalTrajectory) {
   // The first 5 s of ci_quad (rest, start walking, first turn) keep the test short.

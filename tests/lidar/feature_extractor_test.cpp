@@ -1,5 +1,6 @@
 #include "estimator/lidar/feature_extractor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -42,6 +43,17 @@ common::LidarParams fine_rig() {
   return rig;
 }
 
+// A scan projected and noise-filtered, ready for the extractor.
+struct PreparedScan {
+  PreparedScan(const common::LidarParams& rig, const decltype(common::LidarScan::points)& points)
+      : image(rig) {
+    image.project(points);
+    nr.apply(image);
+  }
+  RangeImage image;
+  NoiseRemoval nr;
+};
+
 Extracted run(FeatureParams params) {
   const auto rig = fine_rig();
   const auto s = testing::make_static_scan(rig);
@@ -71,6 +83,71 @@ TEST(FeatureExtractor, EdgesLieOnCreasesAndPlanarPointsDominate) {
   EXPECT_GT(e.cloud.planar.size(), 10 * e.cloud.edges.size());
 }
 
+// A gap of missing returns (grazing dropouts, removed noise) on a flat wall: the +-5 window
+// of a point beside it spans the gap, and the range "curvature" there measures the gap, not
+// the surface. Such points must never become edges.
+TEST(FeatureExtractor, NoEdgesAtTheBordersOfAGapOnAFlatWall) {
+  const auto rig = fine_rig();
+  auto s = testing::make_static_scan(rig);
+  constexpr double kGapFrom = -1.9, kGapTo = -1.75;  // ~49 columns of the y = -8 wall and ground
+  auto azimuth = [](const auto& p) { return std::atan2(double(p.y), double(p.x)); };
+  auto& pts = s.scan.points;
+  pts.erase(std::remove_if(pts.begin(), pts.end(), [&](const common::LidarPoint& p) {
+              return azimuth(p) > kGapFrom && azimuth(p) < kGapTo;
+            }),
+            pts.end());
+  const PreparedScan scan(rig, pts);
+  FeatureParams params;
+  params.edge_leaf_m = params.planar_leaf_m = 0.0;
+  FeatureExtractor fx(params);
+  FeatureCloud cloud;
+  fx.extract(scan.image, scan.nr, Eigen::Isometry3d::Identity(), cloud);
+  ASSERT_GT(cloud.edges.size(), 20u);  // the real creases are still found
+  std::size_t beside_gap = 0;
+  for (const auto& q : cloud.edges) {
+    const double az = std::atan2(double(q.y()), double(q.x()));
+    const bool near_border = std::abs(az - kGapFrom) < 0.03 || std::abs(az - kGapTo) < 0.03;
+    beside_gap += near_border && distance_to_crease(q) > 0.4;
+  }
+  EXPECT_EQ(beside_gap, 0u);
+}
+
+// A sparse scene (here: a coarse leaf on a small street) gets its planar leaf halved until
+// enough features survive; a dense one keeps the configured leaf.
+TEST(FeatureExtractor, SparseScenesGetAFinerPlanarLeaf) {
+  const auto rig = fine_rig();
+  const PreparedScan scan(rig, testing::make_static_scan(rig).scan.points);
+  const RangeImage& image = scan.image;
+  const NoiseRemoval& nr = scan.nr;
+  FeatureParams params;
+  params.planar_leaf_m = 4.0;
+  params.min_feature_points = 0;
+  FeatureExtractor coarse(params);
+  FeatureCloud at_leaf;
+  coarse.extract(image, nr, Eigen::Isometry3d::Identity(), at_leaf);
+  EXPECT_EQ(coarse.planar_leaf_used(), 4.0);
+
+  params.min_feature_points = static_cast<int>(at_leaf.edges.size() + at_leaf.planar.size()) + 1;
+  params.max_planar_leaf_halvings = 3;
+  FeatureExtractor adaptive(params);
+  FeatureCloud refined;
+  adaptive.extract(image, nr, Eigen::Isometry3d::Identity(), refined);
+  EXPECT_LT(adaptive.planar_leaf_used(), 4.0);
+  EXPECT_GE(adaptive.planar_leaf_used(), 0.5);  // at most three halvings
+  EXPECT_GT(refined.planar.size(), at_leaf.planar.size());
+  EXPECT_EQ(refined.edges.size(), at_leaf.edges.size());  // only the planar leaf adapts
+  // It stops at the first leaf that is enough: one halving fewer would not have been.
+  if (adaptive.planar_leaf_used() < 4.0) {
+    FeatureParams one_less = params;
+    one_less.planar_leaf_m = 2.0 * adaptive.planar_leaf_used();
+    one_less.min_feature_points = 0;
+    FeatureExtractor check(one_less);
+    FeatureCloud c;
+    check.extract(image, nr, Eigen::Isometry3d::Identity(), c);
+    EXPECT_LT(c.edges.size() + c.planar.size(), static_cast<std::size_t>(params.min_feature_points));
+  }
+}
+
 TEST(FeatureExtractor, AllPlanarModeHasNoEdges) {
   FeatureParams p;
   p.mode = FeatureMode::kAllPlanar;
@@ -82,11 +159,9 @@ TEST(FeatureExtractor, AllPlanarModeHasNoEdges) {
 
 TEST(FeatureExtractor, OutputIsInTheBodyFrame) {
   const auto rig = testing::small_rig();
-  const auto s = testing::make_static_scan(rig);
-  RangeImage image(rig);
-  image.project(s.scan.points);
-  NoiseRemoval nr;
-  nr.apply(image);
+  const PreparedScan scan(rig, testing::make_static_scan(rig).scan.points);
+  const RangeImage& image = scan.image;
+  const NoiseRemoval& nr = scan.nr;
   FeatureParams p;
   p.edge_leaf_m = p.planar_leaf_m = 0.0;
   FeatureExtractor fx(p);
