@@ -11,30 +11,6 @@ namespace {
 constexpr std::int64_t kMaxBins = 1 << 20;  // bounds the cache for absurd time spans
 }
 
-void PoseTable::push_back(common::Timestamp stamp, const Eigen::Isometry3d& T_world_imu) {
-  if (!poses_.empty() && stamp <= poses_.back().stamp)
-    throw std::invalid_argument("PoseTable: stamp " + std::to_string(stamp) +
-                                " does not follow " + std::to_string(poses_.back().stamp));
-  poses_.push_back({stamp, T_world_imu});
-}
-
-bool PoseTable::covers(common::Timestamp t0, common::Timestamp t1) const {
-  return !poses_.empty() && poses_.front().stamp <= t0 && t1 <= poses_.back().stamp;
-}
-
-Eigen::Isometry3d PoseTable::at(common::Timestamp t) const {
-  if (poses_.empty()) throw std::logic_error("PoseTable::at on an empty table");
-  if (t <= poses_.front().stamp) return poses_.front().T_world_body;
-  if (t >= poses_.back().stamp) return poses_.back().T_world_body;
-  const auto hi = std::upper_bound(poses_.begin(), poses_.end(), t,
-                                   [](common::Timestamp s, const common::StampedPose& p) {
-                                     return s < p.stamp;
-                                   });
-  const auto lo = hi - 1;
-  const double s = static_cast<double>(t - lo->stamp) / static_cast<double>(hi->stamp - lo->stamp);
-  return common::interpolate(lo->T_world_body, hi->T_world_body, s);
-}
-
 void Deskewer::apply(const common::LidarScan& in, const PoseFunction& T_world_imu,
                      const Eigen::Isometry3d& T_imu_lidar, common::LidarScan& out) {
   if (&out != &in) {

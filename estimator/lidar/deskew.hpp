@@ -14,6 +14,7 @@
 
 #include "estimator/common/measurements.hpp"
 #include "estimator/common/nav_state.hpp"
+#include "estimator/common/pose_table.hpp"
 #include "estimator/common/time.hpp"
 #include "estimator/lidar/lidar_params.hpp"
 
@@ -21,29 +22,6 @@ namespace emvlio::lidar {
 
 // T_world_imu at an absolute time [ns].
 using PoseFunction = std::function<Eigen::Isometry3d(common::Timestamp)>;
-
-// A time-sorted table of poses with interpolation (slerp + linear, common::interpolate);
-// outside its span it holds the first/last pose.
-class PoseTable {
- public:
-  void clear() { poses_.clear(); }
-  void reserve(std::size_t n) { poses_.reserve(n); }
-  // Stamps must increase strictly; throws std::invalid_argument otherwise.
-  void push_back(common::Timestamp stamp, const Eigen::Isometry3d& T_world_imu);
-  bool empty() const { return poses_.empty(); }
-  std::size_t size() const { return poses_.size(); }
-  // True when [t0, t1] lies inside the table's span.
-  bool covers(common::Timestamp t0, common::Timestamp t1) const;
-  // Throws std::logic_error on an empty table.
-  Eigen::Isometry3d at(common::Timestamp t) const;
-  // A callable over this table (it refers to the table: keep the table alive while it is used).
-  PoseFunction as_function() const {
-    return [this](common::Timestamp t) { return at(t); };
-  }
-
- private:
-  std::vector<common::StampedPose> poses_;
-};
 
 class Deskewer {
  public:

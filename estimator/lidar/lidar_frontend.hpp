@@ -19,6 +19,7 @@ struct FrontendTimings {  // [ms]
   double range_image_ms = 0.0;
   double noise_removal_ms = 0.0;  // ground marking and clustering
   double features_ms = 0.0;
+  double features_cpu_ms = 0.0;  // CPU time of the calling thread in feature extraction
   double total_ms() const { return deskew_ms + range_image_ms + noise_removal_ms + features_ms; }
 };
 

@@ -4,6 +4,7 @@
 
 #include "estimator/common/lie.hpp"
 #include "estimator/imu/static_initializer.hpp"
+#include "estimator/map/ikd_tree.hpp"
 
 namespace emvlio::odometry {
 
@@ -80,10 +81,12 @@ void Odometry::process_scan(const common::LidarScan& scan) {
   report.stamp = end;
 
   Stopwatch t;
+  const ThreadCpuStopwatch prehandle_cpu;
   predict(scan.stamp, end);  // IMU propagation at IMU rate + preintegration
   const lidar::FrontendResult fe = frontend_.process(  // deskew, range image, noise, features
       scan, [this](common::Timestamp s) { return poses_.at(s); }, features_);
   report.prehandle_ms = t.ms() - fe.timings.features_ms;
+  report.prehandle_cpu_ms = prehandle_cpu.ms() - fe.timings.features_cpu_ms;
   report.noise_removal_ms = fe.timings.noise_removal_ms;
   report.features_ms = fe.timings.features_ms;
   report.points_input = fe.input_points;
@@ -102,6 +105,7 @@ void Odometry::process_scan(const common::LidarScan& scan) {
     report.keyframe = true;
     health_ = Health::kOk;
   } else {
+    const ThreadCpuStopwatch mapping_cpu;
     report.keyframe_extraction_ms = map_.prepare(guess);  // kd_tree: maps from nearby keyframes
     const ThreadCpuStopwatch match_cpu;
     const registration::ScanMatchResult match = matcher_.match(  // scan-to-map, NNS condition
@@ -124,6 +128,9 @@ void Odometry::process_scan(const common::LidarScan& scan) {
       report.keyframe =
           map_.add_if_keyframe(end, match.T_world_body, features_.edges, features_.planar);
     report.map_update_ms = t.ms();
+    const double worker_ms = map_worker_cpu_ms();
+    report.mapping_cpu_ms = mapping_cpu.ms() + (worker_ms - map_worker_cpu_ms_seen_);
+    map_worker_cpu_ms_seen_ = worker_ms;
   }
   report.total_ms = total.ms();
   report.total_cpu_ms = total_cpu.ms();
@@ -214,6 +221,15 @@ void Odometry::reinitialize(const Eigen::Isometry3d& T_world_imu, const std::str
   report.event = "reinitialized: " + why;
 }
 
+// CPU time of the ikd-Tree rebuild threads so far (their rebuilds that were swapped in).
+double Odometry::map_worker_cpu_ms() const {
+  double ms = 0.0;
+  for (const map::NearestNeighborMap* m : {&map_.planar_map(), &map_.edge_map()})
+    if (const auto* ikd = dynamic_cast<const map::IkdTree*>(m))
+      ms += 1e-6 * static_cast<double>(ikd->stats().background_ns);
+  return ms;
+}
+
 void Odometry::record(ScanReport report) {
   report.health = health_;
   trajectory_.push_back({report.stamp, state_.T_world_imu()});
@@ -228,6 +244,8 @@ void Odometry::record(ScanReport report) {
   stage_stats_.add("total", report.total_ms);
   stage_stats_.add("optimization_cpu", report.optimization_cpu_ms);
   stage_stats_.add("total_cpu", report.total_cpu_ms);
+  stage_stats_.add("prehandle_cpu", report.prehandle_cpu_ms);
+  stage_stats_.add("mapping_cpu", report.mapping_cpu_ms);
   reports_.push_back(std::move(report));
   ++counters_.scans_processed;
   ++version_;

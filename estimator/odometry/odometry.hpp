@@ -76,6 +76,7 @@ class Odometry {
   void reinitialize(const Eigen::Isometry3d& T_world_imu, const std::string& why,
                     ScanReport& report);
   void record(ScanReport report);
+  double map_worker_cpu_ms() const;
   int drain(bool force);
 
   EstimatorParams params_;
@@ -94,7 +95,7 @@ class Odometry {
 
   // Scratch of the current scan, reused.
   std::vector<imu::ImuInterval> intervals_;
-  imu::PoseTable poses_;
+  common::PoseTable poses_;
   imu::Preintegration preintegration_;
   common::NavState predicted_;
 
@@ -108,6 +109,7 @@ class Odometry {
   StageStats stage_stats_;
   OdometryCounters counters_;
   std::uint64_t version_ = 0;
+  double map_worker_cpu_ms_seen_ = 0.0;  // of the ikd-Tree rebuild threads, already reported
 };
 
 }  // namespace emvlio::odometry

@@ -40,6 +40,11 @@ struct ScanReport {
   // CPU time of the estimator's thread [ms] (wall time on a shared machine includes waiting).
   double optimization_cpu_ms = 0.0;
   double total_cpu_ms = 0.0;
+  // The paper's Table III CPU% columns come from these: prehandle (as prehandle_ms), and the
+  // mapping side (keyframe extraction, optimization, smoother, map update) including the
+  // ikd-Tree's background rebuild thread (its CPU time since the previous scan).
+  double prehandle_cpu_ms = 0.0;
+  double mapping_cpu_ms = 0.0;
 };
 
 struct OdometryCounters {

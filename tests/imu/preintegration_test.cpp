@@ -188,16 +188,5 @@ TEST(Preintegration, PredictAgreesWithPropagationAndZeroResidual) {
   EXPECT_NEAR(pre.residual(start, moved, bias, g).segment<3>(6).norm(), 0.1, 1e-9);
 }
 
-TEST(PoseTable, InterpolatesBetweenEntries) {
-  PoseTable table;
-  table.add(0, Eigen::Isometry3d::Identity());
-  table.add(100, common::make_isometry(so3_exp({0, 0, 0.2}), Eigen::Vector3d(1, 0, 0)));
-  const Eigen::Isometry3d mid = table.at(25);
-  EXPECT_NEAR(mid.translation().x(), 0.25, 1e-12);
-  EXPECT_NEAR(common::rotation_angle(mid.linear()), 0.05, 1e-12);
-  EXPECT_NEAR(table.at(-5).translation().x(), 0.0, 1e-12);
-  EXPECT_NEAR(table.at(500).translation().x(), 1.0, 1e-12);
-}
-
 }  // namespace
 }  // namespace emvlio::imu

@@ -17,20 +17,6 @@ Eigen::Isometry3d imu_pose(common::Timestamp t) {
          common::se3_exp(xi);
 }
 
-TEST(PoseTable, InterpolatesAndRejectsUnsortedStamps) {
-  PoseTable table;
-  for (int k = 0; k <= 20; ++k) table.push_back(k * 5'000'000, imu_pose(k * 5'000'000));
-  EXPECT_TRUE(table.covers(0, 100'000'000));
-  EXPECT_FALSE(table.covers(0, 100'000'001));
-  const Eigen::Isometry3d mid = table.at(12'500'000);
-  const Eigen::Isometry3d expected =
-      common::interpolate(imu_pose(10'000'000), imu_pose(15'000'000), 0.5);
-  EXPECT_LT((mid.matrix() - expected.matrix()).norm(), 1e-12);
-  EXPECT_LT((table.at(-5).matrix() - imu_pose(0).matrix()).norm(), 1e-12);
-  EXPECT_THROW(table.push_back(100'000'000, imu_pose(0)), std::invalid_argument);
-  EXPECT_THROW(PoseTable().at(0), std::logic_error);
-}
-
 TEST(Deskew, MovesEveryPointToTheScanEndFrame) {
   const auto rig = testing::small_rig();
   Eigen::Isometry3d T_imu_lidar = common::make_isometry(
@@ -41,9 +27,9 @@ TEST(Deskew, MovesEveryPointToTheScanEndFrame) {
   common::LidarScan scan = s.scan;
   scan.stamp = stamp;
 
-  PoseTable table;  // 200 Hz IMU-rate poses, as the fusion side provides
+  common::PoseTable table;  // 200 Hz IMU-rate poses, as the fusion side provides
   for (common::Timestamp t = stamp - 10'000'000; t <= stamp + 110'000'000; t += 5'000'000)
-    table.push_back(t, imu_pose(t));
+    table.add(t, imu_pose(t));
 
   Deskewer deskewer;
   common::LidarScan out;

@@ -39,6 +39,7 @@ struct MethodResult {
   Method method;
   double points = 0, prehandle = 0, nns = 0, keyframe = 0, optimization = 0, map_update = 0;
   double optimization_cpu = 0, total_cpu = 0;
+  double prehandle_cpu_percent = 0, optimization_cpu_percent = 0;  // Table III's CPU%
   double total = 0, iterations = 0, nns_calls = 0, ate = 0, rtf = 0, cpu_rtf = 0;
   std::int64_t reinit = 0;
 };
@@ -46,6 +47,15 @@ struct MethodResult {
 double median(const LioRunResult& r, const char* stage) {
   const auto it = r.stages.find(stage);
   return it == r.stages.end() ? 0.0 : it->second.median_ms;
+}
+
+// Table III's CPU%: the share of one core a stage keeps busy when the data plays at its own
+// rate (a ROS node's CPU% under `top`), i.e. its CPU time summed over the run per data time.
+double cpu_percent(const LioRunResult& r, const char* stage) {
+  const auto it = r.stages.find(stage);
+  if (it == r.stages.end() || r.data_duration_s <= 0.0) return 0.0;
+  const double cpu_ms = it->second.mean_ms * static_cast<double>(it->second.count);
+  return 100.0 * cpu_ms / (1e3 * r.data_duration_s);
 }
 
 MethodResult run_method(const Method& m, const io::RunConfig& base,
@@ -75,6 +85,8 @@ MethodResult run_method(const Method& m, const io::RunConfig& base,
   out.total = median(r, "total");
   out.optimization_cpu = median(r, "optimization_cpu");
   out.total_cpu = median(r, "total_cpu");
+  out.prehandle_cpu_percent = cpu_percent(r, "prehandle_cpu");
+  out.optimization_cpu_percent = cpu_percent(r, "mapping_cpu");
   out.rtf = r.real_time_factor;
   out.cpu_rtf = r.cpu_real_time_factor;
   out.reinit = r.counters.reinitializations;
@@ -83,17 +95,23 @@ MethodResult run_method(const Method& m, const io::RunConfig& base,
 }
 
 void print_table(const std::string& scenario, const std::vector<MethodResult>& rows) {
-  std::printf("\nLIO ablation on %s (LIO only; ms = median per scan, points/iterations = mean)\n",
+  std::printf("\nLIO ablation on %s (LIO only; ms = median per scan, points = mean; CPU%% = CPU time per"
+              " data time, the ikd-Tree's rebuild thread included in optimization CPU%%)\n",
               scenario.c_str());
-  std::printf("| method | points after prehandle | prehandle ms | NNS ms | keyframe extraction ms |"
-              " optimization ms | optimization CPU ms | map update ms | total ms | total CPU ms | iterations | NNS calls | ATE RMSE m |"
-              " real-time factor | CPU real-time factor | reinit |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| method | points after prehandle | prehandle ms | prehandle CPU%% | NNS ms |"
+              " keyframe extraction ms | optimization ms | optimization CPU%% |\n"
+              "|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rows)
-    std::printf("| %c | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f | %.2f | %.2f | %lld |\n",
-                r.method.name, r.points, r.prehandle, r.nns, r.keyframe, r.optimization,
-                r.optimization_cpu, r.map_update, r.total, r.total_cpu, r.iterations, r.nns_calls, r.ate, r.rtf, r.cpu_rtf,
-                static_cast<long long>(r.reinit));
+    std::printf("| %c | %.1f | %.2f | %.1f | %.2f | %.2f | %.2f | %.1f |\n", r.method.name, r.points,
+                r.prehandle, r.prehandle_cpu_percent, r.nns, r.keyframe, r.optimization,
+                r.optimization_cpu_percent);
+  std::printf("\n| method | optimization CPU ms | map update ms | total ms | total CPU ms | iterations |"
+              " NNS calls | ATE RMSE m | real-time factor | CPU real-time factor | reinit |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& r : rows)
+    std::printf("| %c | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f | %.2f | %.2f | %lld |\n",
+                r.method.name, r.optimization_cpu, r.map_update, r.total, r.total_cpu, r.iterations,
+                r.nns_calls, r.ate, r.rtf, r.cpu_rtf, static_cast<long long>(r.reinit));
   const MethodResult* a = nullptr;
   const MethodResult* d = nullptr;
   for (const auto& r : rows) {
