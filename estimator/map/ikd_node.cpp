@@ -221,14 +221,18 @@ Node* NodePool::allocate() {
   return &chunks_.back()[used_in_last_++];
 }
 
-void NodePool::release_subtree(Node* root, std::vector<Node*>& stack) {
-  stack.clear();
-  if (root) stack.push_back(root);
-  while (!stack.empty()) {
-    Node* n = stack.back();
-    stack.pop_back();
-    if (n->left) stack.push_back(n->left);
-    if (n->right) stack.push_back(n->right);
+// Breadth-first: a node is prefetched when queued and read a whole frontier later, so the
+// walk is not bound by one cache miss per node (the nodes of a subtree are scattered).
+void NodePool::release_subtree(Node* root, std::vector<Node*>& queue) {
+  queue.clear();
+  if (root) queue.push_back(root);
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    Node* n = queue[head];
+    for (Node* c : {n->left, n->right})
+      if (c) {
+        __builtin_prefetch(c);
+        queue.push_back(c);
+      }
     free_.push_back(n);
   }
 }

@@ -52,8 +52,8 @@ class NodePool {
  public:
   Node* allocate();
   void release(Node* n) { free_.push_back(n); }
-  // Releases every node of the subtree (iteratively: subtrees can be deep).
-  void release_subtree(Node* root, std::vector<Node*>& stack);
+  // Releases every node of the subtree (iteratively: subtrees can be deep; queue is scratch).
+  void release_subtree(Node* root, std::vector<Node*>& queue);
   // Hands out up to n free slots (for the rebuild worker) and takes slots back.
   std::vector<Node*> take_free(std::size_t n);
   void add_free(const std::vector<Node*>& slots) { free_.insert(free_.end(), slots.begin(), slots.end()); }

@@ -151,7 +151,7 @@ class IkdTree final : public NearestNeighborMap {
   // Scratch reused across calls (no allocation per update in steady state).
   std::vector<Node*> path_;
   std::vector<Node*> stack_;
-  std::vector<std::pair<Node*, bool>> release_stack_;  // node, inside an all-deleted subtree
+  std::vector<std::pair<Node*, bool>> release_queue_;  // node, inside an all-deleted subtree
   PointVector scratch_points_;
   PointVector voxel_points_;
   struct Ordered {

@@ -82,31 +82,37 @@ void IkdTree::trim_pool() {
   last_trim_free_ = pool_.free_count();
 }
 
+// Breadth-first, each node prefetched when queued (see NodePool::release_subtree); subtrees
+// with no valid point (possibly only labelled so) are skipped.
 void IkdTree::flatten(const Node* n, PointVector& out) const {
-  std::vector<const Node*> stack;
-  if (n) stack.push_back(n);
-  while (!stack.empty()) {
-    const Node* m = stack.back();
-    stack.pop_back();
-    if (m->invalid == m->size) continue;  // all deleted (possibly only labelled so)
+  std::vector<const Node*> queue;
+  if (n) queue.push_back(n);
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Node* m = queue[head];
+    if (m->invalid == m->size) continue;
     if (!m->deleted) out.push_back(m->point);
-    if (m->right) stack.push_back(m->right);
-    if (m->left) stack.push_back(m->left);
+    for (const Node* c : {m->left, m->right})
+      if (c) {
+        __builtin_prefetch(c);
+        queue.push_back(c);
+      }
   }
 }
 
 // The same, releasing the subtree's nodes to the pool on the way (one walk instead of two).
 // Below an all-deleted node (possibly only labelled so) nothing is valid.
 void IkdTree::flatten_and_release(Node* n, PointVector& out) {
-  release_stack_.clear();
-  if (n) release_stack_.push_back({n, false});
-  while (!release_stack_.empty()) {
-    const auto [m, dead_above] = release_stack_.back();
-    release_stack_.pop_back();
+  release_queue_.clear();
+  if (n) release_queue_.push_back({n, false});
+  for (std::size_t head = 0; head < release_queue_.size(); ++head) {
+    const auto [m, dead_above] = release_queue_[head];
     const bool dead = dead_above || m->invalid == m->size;
     if (!dead && !m->deleted) out.push_back(m->point);
-    if (m->right) release_stack_.push_back({m->right, dead});
-    if (m->left) release_stack_.push_back({m->left, dead});
+    for (Node* c : {m->left, m->right})
+      if (c) {
+        __builtin_prefetch(c);
+        release_queue_.push_back({c, dead});
+      }
     pool_.release(m);
   }
 }
