@@ -162,6 +162,7 @@ class IkdTree final : public NearestNeighborMap {
   static constexpr std::uint64_t kUnpacked = ~std::uint64_t{0};
   std::vector<Ordered> order_, order_scratch_;  // batch in Z-order
   PointVector batch_;                       // points of new voxels, inserted together
+  PointVector replay_points_;               // a run of logged inserts, replayed together
   std::vector<std::uint64_t> batch_keys_;   // their packed voxel keys (index path)
   std::vector<Candidate> batch_candidates_; // subtrees the batch left unbalanced
   struct Replacement {

@@ -157,10 +157,24 @@ void IkdTree::splice_background() {
   pool_.adopt(std::move(r.pool));
   *pending->slot = r.root;
   in_replay_ = true;
+  // Runs of inserts are replayed as one batch (one partitioned descent).
+  replay_points_.clear();
+  auto flush_inserts = [&] {
+    if (replay_points_.empty()) return;
+    path_.clear();
+    insert_range(pending->slot, replay_points_.data(),
+                 replay_points_.data() + replay_points_.size(), false);
+    replay_points_.clear();
+  };
   for (const LoggedOp& op : pending->log) {
+    if (op.kind == OpKind::kInsert) {
+      replay_points_.push_back(op.a);
+      continue;
+    }
+    flush_inserts();
     path_.clear();
     switch (op.kind) {
-      case OpKind::kInsert: insert_point(op.a, pending->slot); break;
+      case OpKind::kInsert: break;
       case OpKind::kErasePoint: erase_point(pending->slot, op.a); break;
       case OpKind::kEraseBox: erase_box(pending->slot, Box{op.a, op.b}); break;
       case OpKind::kReplace:
@@ -172,6 +186,7 @@ void IkdTree::splice_background() {
         break;
     }
   }
+  flush_inserts();
   in_replay_ = false;
   pool_.release_subtree(pending->old_root, stack_);
   for (auto it = pending->ancestors.rbegin(); it != pending->ancestors.rend(); ++it)
