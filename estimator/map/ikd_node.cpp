@@ -291,8 +291,28 @@ void NodePool::release_free_chunks() {
   chunks_.resize(kept);
 }
 
+// Descending addresses (allocate() pops from the back). Large lists by an LSD radix sort on
+// the address bits above the 64-byte alignment, 11 bits per pass, skipping passes in which all
+// addresses agree: a rebuild worker sorts as many slots as it builds nodes, and a comparison
+// sort cost it a fifth of a large rebuild.
 void NodePool::sort_free_for_locality() {
-  std::sort(free_.begin(), free_.end(), std::greater<Node*>());
+  if (free_.size() < 4096) {
+    std::sort(free_.begin(), free_.end(), std::greater<Node*>());
+    return;
+  }
+  std::vector<Node*> scratch(free_.size());
+  auto key = [](const Node* n) { return ~(reinterpret_cast<std::uintptr_t>(n) >> 6); };
+  constexpr int kBits = 11;  // 2048 buckets: the counters stay in L1
+  constexpr std::uintptr_t kMask = (1u << kBits) - 1;
+  std::vector<std::size_t> start;
+  for (int shift = 0; shift < 64; shift += kBits) {
+    start.assign(kMask + 2, 0);
+    for (const Node* n : free_) ++start[((key(n) >> shift) & kMask) + 1];
+    if (start[((key(free_[0]) >> shift) & kMask) + 1] == free_.size()) continue;
+    for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+    for (Node* n : free_) scratch[start[(key(n) >> shift) & kMask]++] = n;
+    free_.swap(scratch);
+  }
 }
 
 std::size_t NodePool::memory_bytes() const {
