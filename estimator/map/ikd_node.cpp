@@ -54,6 +54,11 @@ void select_kth(Point* first, Point* last, std::ptrdiff_t k, int axis) {
     k -= above - first;
     first = above;
   }
+  if (last - first <= 16) {  // insertion sort: cheaper than introselect's setup here
+    for (Point* p = first + 1; p < last; ++p)
+      for (Point* q = p; q > first && less(*q, q[-1]); --q) std::iter_swap(q, q - 1);
+    return;
+  }
   std::nth_element(first, first + k, last, less);
 }
 
@@ -130,8 +135,10 @@ std::array<int, 3> axes_by_extent(const Point* first, const Point* last) {
     hi = hi.cwiseMax(*p);
   }
   const Point e = hi - lo;
-  std::array<int, 3> axes{0, 1, 2};
-  std::sort(axes.begin(), axes.end(), [&](int a, int b) { return e[a] > e[b]; });
+  std::array<int, 3> axes{0, 1, 2};  // three compare-and-swaps, widest first
+  if (e[axes[1]] > e[axes[0]]) std::swap(axes[0], axes[1]);
+  if (e[axes[2]] > e[axes[1]]) std::swap(axes[1], axes[2]);
+  if (e[axes[1]] > e[axes[0]]) std::swap(axes[0], axes[1]);
   return axes;
 }
 
@@ -208,10 +215,13 @@ void push_down(Node* n) {
   n->tree_deleted = false;
 }
 
+// Free slots are scattered and cold, and a build writes every node it allocates: the slot
+// handed out 8 allocations later is requested for writing now, so its miss overlaps the work.
 Node* NodePool::allocate() {
   if (!free_.empty()) {
     Node* n = free_.back();
     free_.pop_back();
+    if (free_.size() >= 8) __builtin_prefetch(free_[free_.size() - 8], 1);
     return n;
   }
   if (used_in_last_ == kChunkNodes) {
