@@ -59,13 +59,12 @@ std::vector<std::uint8_t> encode_png(const GreyImage& image) {
     throw std::runtime_error("encode_png: pixel count does not match width x height");
   const cv::Mat m(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.pixels.data()));
   std::vector<std::uint8_t> out;
-  // zlib level 1 with the run-length strategy (OpenCV's own default, spelled out so it does not
-  // change with OpenCV): on the simulator's 720 x 540 camera frames 2.9x faster than level 3
-  // (7.4 vs 21.4 ms) and 4 % smaller, which is what lets `emvlio sim --format folder` keep up
-  // with three 20 Hz cameras. Still lossless and deterministic.
-  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
-                                   cv::IMWRITE_PNG_STRATEGY_RLE};
-  if (!cv::imencode(".png", m, out, params))
+  // OpenCV's default PNG settings (no parameters): SUB filter, zlib level 1, run-length
+  // strategy, the fastest lossless choice here. On the simulator's 720 x 540 frames: 7.4 ms
+  // against 21.4 ms at level 3; passing IMWRITE_PNG_COMPRESSION at all turns libpng's adaptive
+  // filters back on (level 1 with RLE: `emvlio sim` quad_medium 30 s to a folder took 33-37
+  // CPU-s against 28-31 s, for 3 % smaller files). Deterministic.
+  if (!cv::imencode(".png", m, out))
     throw std::runtime_error("encode_png: OpenCV failed to encode");
   return out;
 }
