@@ -1,6 +1,7 @@
 #include "estimator/odometry/odometry.hpp"
 
 #include <sstream>
+#include <utility>
 
 #include "estimator/common/lie.hpp"
 #include "estimator/imu/static_initializer.hpp"
@@ -230,22 +231,29 @@ double Odometry::map_worker_cpu_ms() const {
   return ms;
 }
 
+namespace {
+// The stages of stats.json and the snapshot, and the ScanReport field each one samples.
+constexpr std::pair<const char*, double ScanReport::*> kStageFields[] = {
+    {"prehandle", &ScanReport::prehandle_ms},
+    {"noise_removal", &ScanReport::noise_removal_ms},
+    {"features", &ScanReport::features_ms},
+    {"nns", &ScanReport::nns_ms},
+    {"optimization", &ScanReport::optimization_ms},
+    {"smoother", &ScanReport::smoother_ms},
+    {"keyframe_extraction", &ScanReport::keyframe_extraction_ms},
+    {"map_update", &ScanReport::map_update_ms},
+    {"total", &ScanReport::total_ms},
+    {"optimization_cpu", &ScanReport::optimization_cpu_ms},
+    {"total_cpu", &ScanReport::total_cpu_ms},
+    {"prehandle_cpu", &ScanReport::prehandle_cpu_ms},
+    {"mapping_cpu", &ScanReport::mapping_cpu_ms},
+};
+}  // namespace
+
 void Odometry::record(ScanReport report) {
   report.health = health_;
   trajectory_.push_back({report.stamp, state_.T_world_imu()});
-  stage_stats_.add("prehandle", report.prehandle_ms);
-  stage_stats_.add("noise_removal", report.noise_removal_ms);
-  stage_stats_.add("features", report.features_ms);
-  stage_stats_.add("nns", report.nns_ms);
-  stage_stats_.add("optimization", report.optimization_ms);
-  stage_stats_.add("smoother", report.smoother_ms);
-  stage_stats_.add("keyframe_extraction", report.keyframe_extraction_ms);
-  stage_stats_.add("map_update", report.map_update_ms);
-  stage_stats_.add("total", report.total_ms);
-  stage_stats_.add("optimization_cpu", report.optimization_cpu_ms);
-  stage_stats_.add("total_cpu", report.total_cpu_ms);
-  stage_stats_.add("prehandle_cpu", report.prehandle_cpu_ms);
-  stage_stats_.add("mapping_cpu", report.mapping_cpu_ms);
+  for (const auto& [stage, field] : kStageFields) stage_stats_.add(stage, report.*field);
   reports_.push_back(std::move(report));
   ++counters_.scans_processed;
   ++version_;
