@@ -1,18 +1,14 @@
 #include "estimator/lidar/lidar_frontend.hpp"
 
 #include <chrono>
-#include <ctime>
+
+#include "estimator/common/cpu_clock.hpp"
 
 namespace emvlio::lidar {
 namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 }  // namespace
 
@@ -49,9 +45,9 @@ FrontendResult LidarFrontend::process(const common::LidarScan& scan,
   result.timings.noise_removal_ms = ms_since(t0);
 
   t0 = Clock::now();
-  const double cpu0 = thread_cpu_ms();
+  const double cpu0 = common::thread_cpu_ms();
   features_.extract(image_, noise_, T_imu_lidar_, out);
-  result.timings.features_cpu_ms = thread_cpu_ms() - cpu0;
+  result.timings.features_cpu_ms = common::thread_cpu_ms() - cpu0;
   result.edge_points = out.edges.size();
   result.planar_points = out.planar.size();
   result.timings.features_ms = ms_since(t0);

@@ -1,19 +1,10 @@
 #include "estimator/map/ikd_rebuild_worker.hpp"
 
-#include <time.h>
-
 #include <utility>
 
-namespace emvlio::map::detail {
+#include "estimator/common/cpu_clock.hpp"
 
-namespace {
-// CPU time of the calling thread: the work a rebuild costs, however loaded the machine.
-std::int64_t thread_cpu_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-}  // namespace
+namespace emvlio::map::detail {
 
 RebuildWorker::~RebuildWorker() {
   {
@@ -59,13 +50,13 @@ void RebuildWorker::run() {
     job_.reset();
     lock.unlock();
 
-    const std::int64_t t0 = thread_cpu_ns();
+    const std::int64_t t0 = common::thread_cpu_ns();
     Result r;
     r.pool.add_free(job.slots);
     r.pool.sort_free_for_locality();
     r.root = build_balanced(job.points.data(), job.points.data() + job.points.size(), r.pool,
                             job.voxel);
-    r.build_ns = thread_cpu_ns() - t0;
+    r.build_ns = common::thread_cpu_ns() - t0;
 
     lock.lock();
     result_ = std::move(r);

@@ -3,11 +3,11 @@
 // stats.json and the snapshot. Timing never feeds back into the estimate, so the output stays
 // deterministic.
 #include <chrono>
-#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "estimator/common/cpu_clock.hpp"
 #include "estimator/odometry/odometry_snapshot.hpp"
 
 namespace emvlio::odometry {
@@ -45,15 +45,10 @@ class Stopwatch {
 // includes waiting for a core, this does not.
 class ThreadCpuStopwatch {
  public:
-  ThreadCpuStopwatch() : start_(now()) {}
-  double ms() const { return now() - start_; }
+  ThreadCpuStopwatch() : start_(common::thread_cpu_ms()) {}
+  double ms() const { return common::thread_cpu_ms() - start_; }
 
  private:
-  static double now() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-  }
   double start_;
 };
 
