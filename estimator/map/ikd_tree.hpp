@@ -66,6 +66,7 @@ class IkdTree final : public NearestNeighborMap {
 
   std::size_t size() const override;
   std::size_t memory_bytes() const override;
+  std::int64_t background_cpu_ns() const override { return stats_.background_ns; }
   // Sorted by coordinates, so identical maps give identical bytes.
   PointVector points() const override;
   // Contains every valid point: exact after a build, deletes and rebuilds, up to a voxel

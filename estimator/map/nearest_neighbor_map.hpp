@@ -3,6 +3,7 @@
 // incremental ikd-Tree and the static kd-tree rebuilt per scan that LIO-SAM uses.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -70,6 +71,9 @@ class NearestNeighborMap {
 
   virtual std::size_t size() const = 0;
   virtual std::size_t memory_bytes() const = 0;
+  // CPU time [ns] spent so far on threads of the map's own (the ikd-Tree's rebuild worker),
+  // for the LIO's CPU accounting; 0 for a map that does all its work in the caller's thread.
+  virtual std::int64_t background_cpu_ns() const { return 0; }
   // Every point currently in the map (for snapshots and map.pcd).
   virtual PointVector points() const = 0;
 };

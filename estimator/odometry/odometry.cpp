@@ -5,7 +5,6 @@
 
 #include "estimator/common/lie.hpp"
 #include "estimator/imu/static_initializer.hpp"
-#include "estimator/map/ikd_tree.hpp"
 
 namespace emvlio::odometry {
 
@@ -222,13 +221,10 @@ void Odometry::reinitialize(const Eigen::Isometry3d& T_world_imu, const std::str
   report.event = "reinitialized: " + why;
 }
 
-// CPU time of the ikd-Tree rebuild threads so far (their rebuilds that were swapped in).
+// CPU time of the maps' own threads so far (the ikd-Tree's rebuilds that were swapped in).
 double Odometry::map_worker_cpu_ms() const {
-  double ms = 0.0;
-  for (const map::NearestNeighborMap* m : {&map_.planar_map(), &map_.edge_map()})
-    if (const auto* ikd = dynamic_cast<const map::IkdTree*>(m))
-      ms += 1e-6 * static_cast<double>(ikd->stats().background_ns);
-  return ms;
+  const std::int64_t ns = map_.planar_map().background_cpu_ns() + map_.edge_map().background_cpu_ns();
+  return 1e-6 * static_cast<double>(ns);
 }
 
 namespace {
