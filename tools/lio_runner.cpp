@@ -1,10 +1,11 @@
 #include "tools/lio_runner.hpp"
 
 #include <chrono>
-#include <ctime>
 #include <variant>
 
 #include <nlohmann/json.hpp>
+
+#include "estimator/common/cpu_clock.hpp"
 
 namespace emvlio::tools {
 
@@ -13,11 +14,9 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
-double process_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+// The estimator runs on this thread, apart from the maps' rebuild workers (added at the end);
+// a source's own threads (the simulator's LiDAR worker) are not counted.
+double thread_cpu_s() { return 1e-9 * static_cast<double>(common::thread_cpu_ns()); }
 }  // namespace
 
 LioRunResult run_lio(io::SequenceSource& source, const odometry::EstimatorParams& params,
@@ -36,19 +35,20 @@ LioRunResult run_lio(io::SequenceSource& source, const odometry::EstimatorParams
     any = true;
     last = std::max(last, stamp);
     t0 = Clock::now();
-    const double c0 = process_cpu_s();
+    const double c0 = thread_cpu_s();
     const int done = std::visit([&odo](const auto& x) { return odo.process(x); }, *m);
-    out.estimator_cpu_s += process_cpu_s() - c0;
+    out.estimator_cpu_s += thread_cpu_s() - c0;
     out.estimator_wall_s += seconds_since(t0);
     if (done > 0 && progress)
       progress(odo.counters().scans_processed, common::to_seconds(stamp - first),
                out.estimator_wall_s, odo.health());
   }
   const auto t0 = Clock::now();
-  const double c0 = process_cpu_s();
+  const double c0 = thread_cpu_s();
   odo.finish();
-  out.estimator_cpu_s += process_cpu_s() - c0;
+  out.estimator_cpu_s += thread_cpu_s() - c0;
   out.estimator_wall_s += seconds_since(t0);
+  out.estimator_cpu_s += 1e-3 * odo.map_worker_cpu_ms();
   out.trajectory = odo.trajectory();
   out.reports = odo.reports();
   out.stages = odo.stage_stats().summaries();

@@ -24,8 +24,9 @@ struct LioRunResult {
   double estimator_wall_s = 0.0;  // inside Odometry::process / finish
   double source_wall_s = 0.0;     // inside SequenceSource::next
   double real_time_factor = 0.0;  // data_duration_s / estimator_wall_s
-  // CPU time of this process inside the estimator (differs from wall time when the machine
-  // is shared: the figure to compare across loads), and data duration / that.
+  // CPU time of the estimator: the calling thread inside Odometry::process / finish plus the
+  // maps' rebuild workers, not a source's own threads (differs from wall time when the
+  // machine is shared: the figure to compare across loads), and data duration / that.
   double estimator_cpu_s = 0.0;
   double cpu_real_time_factor = 0.0;
   map::PointVector map_points;    // world frame, every map point

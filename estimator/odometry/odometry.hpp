@@ -60,6 +60,8 @@ class Odometry {
   const std::vector<ScanReport>& reports() const { return reports_; }
   const StageStats& stage_stats() const { return stage_stats_; }
   const OdometryCounters& counters() const { return counters_; }
+  // CPU time [ms] of the maps' own threads so far (the ikd-Tree's rebuild worker).
+  double map_worker_cpu_ms() const;
   // Every map point (world frame), for map.pcd.
   map::PointVector map_points() const;
   // An immutable copy for the host (version increases with every processed scan).
@@ -76,7 +78,6 @@ class Odometry {
   void reinitialize(const Eigen::Isometry3d& T_world_imu, const std::string& why,
                     ScanReport& report);
   void record(ScanReport report);
-  double map_worker_cpu_ms() const;
   int drain(bool force);
 
   EstimatorParams params_;

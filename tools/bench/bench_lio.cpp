@@ -66,8 +66,8 @@ MethodResult run_method(const Method& m, const io::RunConfig& base,
   params.lio.map_structure = m.map;
   sim::SimOptions options;
   options.cameras = "none";
-  // The simulator runs inline and is timed as input: its LiDAR worker thread would otherwise
-  // cast the next scans while the estimator runs and count in the estimator's process CPU.
+  // The simulator runs inline, so its LiDAR worker does not compete with the estimator for the
+  // second core (the ikd-Tree's rebuild thread runs there).
   options.prefetch_lidar = false;
   auto source = sim::make_sim_source(sim, options);
   const LioRunResult r = run_lio(*source, params, {});
