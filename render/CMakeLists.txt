@@ -8,9 +8,8 @@ emvlio_add_library(emvlio_render
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
 
-# emvlio_export: scene -> glb2/plyb/ply/obj (assimp exporters only) and pcd (PCL header
-# writer, confined to pcd_export.cpp).
+# emvlio_export: scene -> glb2/plyb/ply/obj (assimp exporters only) and pcd (our own header).
 emvlio_add_library(emvlio_export
   SOURCES mesh_export.cpp pcd_export.cpp
   PUBLIC emvlio_render
-  PRIVATE assimp::assimp pcl_io pcl_common)
+  PRIVATE assimp::assimp)

@@ -23,7 +23,7 @@ struct ExportContent {
 
 ExportContent export_content(const Scene& scene, const RenderParams& params);
 
-// The PCD part of export_scene (pcd_export.cpp, the one translation unit that includes PCL).
+// The PCD part of export_scene (pcd_export.cpp: our own header, packed x y z rgb).
 std::vector<std::uint8_t> export_pcd(const ExportContent& content);
 
 }  // namespace emvlio::render

@@ -2,7 +2,7 @@
 // Scene -> mesh files in memory (target emvlio_export): the map as points with vertex colours
 // (by height as in the snapshots, or the scene's own colours) and the trajectory as a line
 // strip (ground truth as a second one). glb2/plyb/ply/obj go through assimp's exporter; pcd is
-// written with PCL's header writer (x y z rgb). Only exporters are used: nothing here loads a
+// written here (x y z rgb). Only exporters are used: nothing here loads a
 // user-supplied mesh (assimp's importers have a long CVE history).
 #include <cstdint>
 #include <string>

@@ -3,7 +3,7 @@
 // OdometrySnapshot into one), a view (how to look at it) and RenderParams (config-level
 // settings, visit() protocol of estimator/common/params.hpp).
 //
-// Frames: everything in the world frame (z up, m). Poses are T_world_body (body x forward,
+// Frames: everything in the world frame (z up, m). Poses are T_world_imu (body x forward,
 // z up) for the current pose, T_world_cam (camera x right, y down, z forward) for keyframes.
 #include <cstdint>
 #include <optional>
@@ -36,7 +36,7 @@ struct Scene {
   std::vector<Rgba> colors;             // empty: colour by height; else one per point
   Polyline trajectory;                  // estimated path (green, the paper's Fig. 1 look)
   Polyline ground_truth;                // optional reference path (empty: not drawn)
-  std::optional<Eigen::Isometry3d> current_pose;  // T_world_body: a marker
+  std::optional<Eigen::Isometry3d> current_pose;  // T_world_imu: a marker
   std::vector<Eigen::Isometry3d> keyframes;       // T_world_cam: small frusta
 };
 

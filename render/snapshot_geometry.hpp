@@ -58,7 +58,7 @@ class LineBuilder {
 void add_grid(LineBuilder& lines, const Bounds& bounds, double z, double cells);
 // A camera frustum (pyramid) of depth `size` at T_world_cam.
 void add_frustum(LineBuilder& lines, const Eigen::Isometry3d& T_world_cam, double size);
-// An arrow in the body's x-y plane, `length` long, at T_world_body.
-void add_pose_marker(LineBuilder& lines, const Eigen::Isometry3d& T_world_body, double length);
+// An arrow in the body's x-y plane, `length` long, at T_world_imu.
+void add_pose_marker(LineBuilder& lines, const Eigen::Isometry3d& T_world_imu, double length);
 
 }  // namespace emvlio::render

@@ -35,7 +35,7 @@ struct ViewCamera {
 };
 
 // Fits all of `bounds` inside the image with a 4 % margin (top, orbit); follow looks at
-// `follow_pose` (T_world_body) from behind. Throws RenderError on an invalid view.
+// `follow_pose` (T_world_imu) from behind. Throws RenderError on an invalid view.
 ViewCamera make_view_camera(const Bounds& bounds, const View& view,
                             const Eigen::Isometry3d& follow_pose);
 

@@ -1,78 +1,61 @@
 #include "server/estimator_job_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <thread>
-#include <variant>
 
-#include "estimator/io/atomic_file.hpp"
-#include "estimator/io/evaluation.hpp"
-#include "estimator/io/run_config.hpp"
-#include "estimator/io/sequence_open.hpp"
-#include "estimator/io/trajectory_io.hpp"
-#include "estimator/odometry/odometry.hpp"
+#include "runner/run_artifacts.hpp"
+#include "runner/run_config.hpp"
+#include "runner/run_input.hpp"
+#include "runner/run_loop.hpp"
+#include "server/job_resolver.hpp"
 #include "sim/scenario.hpp"
-#include "sim/simulation.hpp"
 
 namespace emvlio::server {
 
-namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-struct OpenedInput {
-  std::unique_ptr<io::SequenceSource> source;
-  io::Trajectory ground_truth;  // empty: none
-  common::Timestamp start = 0, end = 0;
+// The server's side of the run loop: cancellation, pacing to the playback rate, stage
+// observations for /metrics and snapshots at most every snapshot_period_s.
+class JobObserver : public runner::RunObserver {
+ public:
+  explicit JobObserver(const JobContext& ctx)
+      : ctx_(ctx), wall_start_(Clock::now()), last_publish_(wall_start_ - std::chrono::hours(1)) {}
+
+  void before_measurement(common::Timestamp stamp) override {
+    ctx_.throw_if_canceled();
+    if (!have_first_) first_ = stamp;
+    have_first_ = true;
+    if (ctx_.playback_rate <= 0.0) return;  // pace sensor time to wall time for a watchable job
+    const double sensor_s = common::to_seconds(stamp - first_) / ctx_.playback_rate;
+    std::this_thread::sleep_until(wall_start_ + std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(sensor_s)));
+  }
+
+  void on_scans(const std::vector<odometry::ScanReport>& reports, const odometry::Odometry& odo,
+                const runner::RunProgress& p) override {
+    for (const auto& r : reports)
+      for (const auto& [stage, ms] : {std::pair<const char*, double>{"prehandle", r.prehandle_ms},
+                                      {"features", r.features_ms},
+                                      {"optimization", r.optimization_ms},
+                                      {"smoother", r.smoother_ms},
+                                      {"map_update", r.map_update_ms},
+                                      {"total", r.total_ms}})
+        ctx_.observe_stage(stage, ms * 1e-3);
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_publish_).count() < ctx_.snapshot_period_s) return;
+    last_publish_ = now;
+    ctx_.publish(odo.snapshot(), p.fraction, p.sensor_time_s);
+  }
+
+ private:
+  const JobContext& ctx_;
+  Clock::time_point wall_start_, last_publish_;
+  bool have_first_ = false;
+  common::Timestamp first_ = 0;
 };
-
-OpenedInput open_input(const JobSpec& spec, const io::RunConfig& config, const std::string& config_dir) {
-  OpenedInput in;
-  if (spec.input_kind == InputKind::kScenario) {
-    auto simulation = std::make_shared<const sim::Simulation>(
-        sim::load_scenario(spec.input, {}, config_dir + "/scenarios"), config.rig);
-    in.ground_truth = simulation->ground_truth();
-    in.end = simulation->end_time();
-    sim::SimOptions options;
-    options.cameras = spec.cameras;
-    in.source = sim::make_sim_source(simulation, options);
-  } else {
-    in.source = io::open_sequence(spec.input, config.rig);
-    const std::string gt = io::groundtruth_path(spec.input);
-    if (!gt.empty()) in.ground_truth = io::read_tum(gt);
-    std::tie(in.start, in.end) = in.source->time_span();
-  }
-  return in;
-}
-
-// Feeds one measurement; returns the number of scans completed.
-int feed(odometry::Odometry& odo, const io::Measurement& m) {
-  return std::visit([&](const auto& x) { return odo.process(x); }, m);
-}
-
-void observe_reports(const odometry::Odometry& odo, std::size_t& seen, const JobContext& ctx) {
-  const auto& reports = odo.reports();
-  for (; seen < reports.size(); ++seen) {
-    const auto& r = reports[seen];
-    for (const auto& [stage, ms] : {std::pair<const char*, double>{"prehandle", r.prehandle_ms},
-                                    {"features", r.features_ms},
-                                    {"optimization", r.optimization_ms},
-                                    {"smoother", r.smoother_ms},
-                                    {"map_update", r.map_update_ms},
-                                    {"total", r.total_ms}})
-      ctx.observe_stage(stage, ms * 1e-3);
-  }
-}
-
-void write_evaluation(const io::Trajectory& gt, const io::Trajectory& est, const std::string& dir) {
-  if (gt.empty() || est.size() < 3) return;
-  try {
-    io::write_file_atomically(dir + "/evaluation.json", io::to_json(io::evaluate(gt, est), false));
-  } catch (const io::EvaluationError&) {
-    // Too few matched poses to align: no evaluation rather than a failed job.
-  }
-}
 
 }  // namespace
 
@@ -89,47 +72,20 @@ void EstimatorJobRunner::validate(const JobSpec& spec) const {
     throw RequestError(400, "input.scenario", "unknown scenario '" + spec.input + "'");
 }
 
+// Exactly `emvlio run`: the same config, input, loop and artifacts (runner/).
 JobResult EstimatorJobRunner::run(const JobSpec& spec, const JobContext& ctx) {
-  const io::RunConfig config = io::load_run_config(
-      config_dir_ + "/estimator.yaml", config_dir_ + "/rigs/" + spec.rig + ".yaml", spec.overrides);
-  io::write_effective_config(config, ctx.job_dir);
-  OpenedInput in = open_input(spec, config, config_dir_);
-  if (!in.ground_truth.empty()) io::write_tum(ctx.job_dir + "/groundtruth.tum", in.ground_truth);
-  odometry::Odometry odo(config.estimator, config.rig, in.source->rig().cameras);
-
-  const auto wall_start = Clock::now();
-  auto last_publish = wall_start - std::chrono::hours(1);
-  std::size_t reports_seen = 0;
-  const bool span_known = in.end > in.start;
-  bool have_first = false;
-  common::Timestamp first = in.start, newest = in.start;
-  while (auto m = in.source->next()) {
-    ctx.throw_if_canceled();
-    const common::Timestamp t = io::stamp_of(*m);
-    if (!have_first && !span_known) first = t;  // unknown span: progress stays 0 until the end
-    have_first = true;
-    newest = t;
-    if (ctx.playback_rate > 0.0) {  // pace sensor time to wall time for a watchable live job
-      const auto due = wall_start + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(common::to_seconds(t - first) / ctx.playback_rate));
-      std::this_thread::sleep_until(due);
-    }
-    if (feed(odo, *m) == 0) continue;
-    observe_reports(odo, reports_seen, ctx);
-    const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_publish).count() < ctx.snapshot_period_s) continue;
-    last_publish = now;
-    const double span = static_cast<double>(in.end - in.start);
-    ctx.publish(odo.snapshot(), span_known ? static_cast<double>(newest - in.start) / span : 0.0,
-                common::to_seconds(newest - first));
-  }
-  odo.finish();
-  observe_reports(odo, reports_seen, ctx);
-  auto final_snapshot = odo.snapshot();
-  ctx.publish(final_snapshot, 1.0, common::to_seconds(newest - first));
-  io::write_tum(ctx.job_dir + "/trajectory.tum", odo.trajectory());
-  write_evaluation(in.ground_truth, odo.trajectory(), ctx.job_dir);
-  return {final_snapshot};
+  const runner::RunConfig config = runner::load_run_config(
+      config_dir_ + "/estimator.yaml", job_rig_path(spec, config_dir_), spec.overrides);
+  runner::write_effective_config(config, ctx.job_dir);
+  runner::OpenedInput in = runner::open_input(job_input_spec(spec, config_dir_), config);
+  JobObserver observer(ctx);
+  const runner::RunResult r = runner::run_estimator(*in.source, config.estimator,
+                                                    in.source->rig().cameras, &observer, in.span);
+  ctx.publish(r.final_snapshot, 1.0, r.data_duration_s);
+  runner::write_run_artifacts(ctx.job_dir, r, in.ground_truth);
+  if (r.final_health == odometry::Health::kFailed)
+    throw std::runtime_error("the estimator gave up: " + r.failure);
+  return {r.final_snapshot};
 }
 
 }  // namespace emvlio::server

@@ -1,9 +1,9 @@
 #pragma once
-// The shipped JobRunner: the estimator (odometry::Odometry) on a simulator scenario, a
-// sequence folder or a ROS1 bag, exactly as `emvlio run` configures it (estimator.yaml + the
-// rig + --set overrides). Writes config.yaml, rig.yaml, groundtruth.tum (when there is ground
-// truth), trajectory.tum and evaluation.json into the job directory; the server adds the
-// mesh and KITTI exports from the final snapshot.
+// The shipped JobRunner: the estimator on a simulator scenario, a sequence folder or a ROS1
+// bag through the run layer (runner/), exactly as `emvlio run` does it: the same config
+// (estimator.yaml + the rig + --set overrides), input, loop and artifacts (config.yaml,
+// rig.yaml, trajectory.tum/.kitti, map.pcd, stats.json, groundtruth.tum, evaluation.json);
+// the server adds the mesh exports from the final snapshot.
 #include <string>
 #include <vector>
 

@@ -49,8 +49,10 @@ std::string rig_cameras_json(const JobResolver& resolver) {
   std::string out = "{";
   for (const auto& rig : resolver.rigs()) {
     std::string ids;
+    JobSpec named;
+    named.rig = rig;
     try {
-      for (const auto& c : io::load_params_file<common::RigParams>(resolver.rig_path(rig)).cameras)
+      for (const auto& c : io::load_params_file<common::RigParams>(resolver.rig_path(named)).cameras)
         ids += (ids.empty() ? "\"" : ",\"") + c.id + "\"";
     } catch (const std::exception&) {
       continue;  // a broken rig file is not offered

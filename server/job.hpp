@@ -27,7 +27,9 @@ struct JobSpec {
   // Scenario: its name (resolved to a file under the config dir's scenarios/ by the runner);
   // folder/bag: the canonical absolute path inside a dataset root.
   std::string input;
-  std::string rig = "sim_default";       // rig name (config/rigs/<rig>.yaml)
+  // Rig name (config/rigs/<rig>.yaml); empty: the input's own rig (a folder's rig.yaml), else
+  // sim_default, as `emvlio run` chooses.
+  std::string rig;
   std::vector<std::string> overrides;    // "key.path=value", exactly as --set
   std::string cameras = "all";           // all | none | id,id,...
 };

@@ -17,7 +17,7 @@ std::string xy_polyline_json(const std::vector<common::StampedPose>& poses, std:
   char buf[64];
   for (std::size_t i = 0; i < poses.size(); i += stride) {
     const std::size_t k = i + stride >= poses.size() ? poses.size() - 1 : i;
-    const auto t = poses[k].T_world_body.translation();
+    const auto t = poses[k].T_world_imu.translation();
     std::snprintf(buf, sizeof buf, "%s[%.3f,%.3f]", out.size() > 1 ? "," : "", t.x(), t.y());
     out += buf;
   }

@@ -1,9 +1,10 @@
 #pragma once
 // The exports of a completed job, written from its final snapshot into the job directory
-// (each atomically; files the runner already wrote are kept):
-//   trajectory.tum, trajectory.kitti  the estimated poses (io::write_tum / write_kitti)
+// (each atomically; files the runner already wrote are kept: the estimator's runner writes
+// trajectory.tum/.kitti with every pose and map.pcd with every map point, runner/):
+//   trajectory.tum, trajectory.kitti  the snapshot's poses, for runners that wrote none
 //   groundtruth_xy.json               x-y of groundtruth.tum for the status page's plot
-//   map.glb, map.ply, map.obj (+ map.mtl), map.pcd   via render::export_scene
+//   map.glb, map.ply, map.obj (+ map.mtl)   the snapshot's map sample via render::export_scene
 //                                     (write_mesh_exports, server/snapshot_scene.hpp)
 #include <string>
 #include <vector>

@@ -255,7 +255,7 @@ JobInfo job_record_from_json(const std::string& text) {
                          : kind == "bag"  ? InputKind::kBag
                                           : InputKind::kScenario;
   info.spec.input = input.begin().value().get<std::string>();
-  info.spec.rig = j.value("rig", std::string("sim_default"));
+  info.spec.rig = j.value("rig", std::string());
   info.spec.overrides = j.value("overrides", std::vector<std::string>{});
   info.spec.cameras = j.value("cameras_raw", std::string("all"));
   info.state = job_state_from_name(j.at("state").get<std::string>());

@@ -5,7 +5,7 @@
 #include <system_error>
 
 #include "estimator/io/config.hpp"
-#include "estimator/io/run_config.hpp"
+#include "runner/run_config.hpp"
 #include "server/job_json.hpp"
 
 namespace emvlio::server {
@@ -71,8 +71,22 @@ std::string JobResolver::resolve_path(const std::string& raw, const std::string&
   return canonical.string();
 }
 
-std::string JobResolver::rig_path(const std::string& rig) const {
-  return config_dir_ + "/rigs/" + rig + ".yaml";
+runner::InputSpec job_input_spec(const JobSpec& spec, const std::string& config_dir) {
+  runner::InputSpec input;
+  switch (spec.input_kind) {
+    case InputKind::kScenario: input.kind = runner::InputKind::kScenario; break;
+    case InputKind::kFolder: input.kind = runner::InputKind::kFolder; break;
+    case InputKind::kBag: input.kind = runner::InputKind::kBag; break;
+  }
+  input.input = spec.input;
+  input.cameras = spec.cameras;
+  input.scenarios_dir = config_dir + "/scenarios";
+  return input;
+}
+
+std::string job_rig_path(const JobSpec& spec, const std::string& config_dir) {
+  if (!spec.rig.empty()) return config_dir + "/rigs/" + spec.rig + ".yaml";
+  return runner::default_rig_path(job_input_spec(spec, config_dir), config_dir);
 }
 
 std::vector<std::string> JobResolver::rigs() const {
@@ -97,8 +111,8 @@ JobSpec JobResolver::resolve(JobSpec spec) const {
       spec.input = resolve_path(spec.input, "input.bag", false);
       break;
   }
-  if (!is_plain_name(spec.rig)) throw RequestError(400, "rig", "must be a rig name");
-  if (!fs::is_regular_file(rig_path(spec.rig)))
+  if (!spec.rig.empty() && !is_plain_name(spec.rig)) throw RequestError(400, "rig", "must be a rig name");
+  if (!fs::is_regular_file(rig_path(spec)))
     throw RequestError(400, "rig", "unknown rig '" + spec.rig + "'");
   check_config(spec);
   return spec;
@@ -107,11 +121,11 @@ JobSpec JobResolver::resolve(JobSpec spec) const {
 // Loads the effective config exactly as the job will, so a bad override is a 400 now rather
 // than a failed job later.
 void JobResolver::check_config(const JobSpec& spec) const {
-  io::RunConfig config;
+  runner::RunConfig config;
   try {
-    config = io::load_run_config(estimator_config_path(), rig_path(spec.rig), spec.overrides);
+    config = runner::load_run_config(estimator_config_path(), rig_path(spec), spec.overrides);
   } catch (const io::ConfigError& e) {
-    const bool rig = fs::path(e.file()).filename() == fs::path(rig_path(spec.rig)).filename();
+    const bool rig = fs::path(e.file()) == fs::path(rig_path(spec));
     throw RequestError(400, "config." + std::string(rig ? "rig." : "") + e.key_path(), e.what());
   } catch (const std::exception& e) {
     throw RequestError(400, "config", e.what());

@@ -23,7 +23,7 @@ class Writer {
     for (const auto& p : poses) {
       put<std::int64_t>(p.stamp);
       // The 3x4 matrix as is (row-major): lossless, so a reloaded snapshot renders the same.
-      const Eigen::Matrix<double, 3, 4> m = p.T_world_body.matrix().topRows<3>();
+      const Eigen::Matrix<double, 3, 4> m = p.T_world_imu.matrix().topRows<3>();
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 4; ++c) put<double>(m(r, c));
     }
@@ -51,9 +51,9 @@ class Reader {
     std::vector<common::StampedPose> out(count(8 + 12 * 8));
     for (auto& p : out) {
       p.stamp = get<std::int64_t>();
-      p.T_world_body = Eigen::Isometry3d::Identity();
+      p.T_world_imu = Eigen::Isometry3d::Identity();
       for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) p.T_world_body.matrix()(r, c) = get<double>();
+        for (int c = 0; c < 4; ++c) p.T_world_imu.matrix()(r, c) = get<double>();
     }
     return out;
   }
@@ -105,8 +105,8 @@ odometry::OdometrySnapshot decode_snapshot(const std::string& bytes, const std::
   if (!r.at_end()) throw std::runtime_error(source + ": trailing bytes in snapshot");
   s.state.stamp = s.stamp;
   if (!s.trajectory.empty()) {
-    s.state.p_world_imu = s.trajectory.back().T_world_body.translation();
-    s.state.q_world_imu = Eigen::Quaterniond(s.trajectory.back().T_world_body.linear());
+    s.state.p_world_imu = s.trajectory.back().T_world_imu.translation();
+    s.state.q_world_imu = Eigen::Quaterniond(s.trajectory.back().T_world_imu.linear());
   }
   return s;
 }

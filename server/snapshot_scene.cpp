@@ -34,10 +34,10 @@ render::Scene scene_from_snapshot(const odometry::OdometrySnapshot& snapshot) {
   render::Scene scene;
   scene.points = snapshot.map_points;
   scene.trajectory.points.reserve(snapshot.trajectory.size());
-  for (const auto& p : snapshot.trajectory) scene.trajectory.points.push_back(p.T_world_body.translation());
-  if (!snapshot.trajectory.empty()) scene.current_pose = snapshot.trajectory.back().T_world_body;
+  for (const auto& p : snapshot.trajectory) scene.trajectory.points.push_back(p.T_world_imu.translation());
+  if (!snapshot.trajectory.empty()) scene.current_pose = snapshot.trajectory.back().T_world_imu;
   const Eigen::Isometry3d T_bc = T_body_cam();
-  for (const auto& k : snapshot.keyframes) scene.keyframes.push_back(k.T_world_body * T_bc);
+  for (const auto& k : snapshot.keyframes) scene.keyframes.push_back(k.T_world_imu * T_bc);
   return scene;
 }
 
@@ -79,7 +79,6 @@ void write_mesh_exports(const odometry::OdometrySnapshot& snapshot, const std::s
   write(render::ExportFormat::kGlb2, "map.glb");
   write(render::ExportFormat::kPlyBinary, "map.ply");
   write(render::ExportFormat::kObj, "map.obj");
-  if (!std::filesystem::exists(dir + "/map.pcd")) write(render::ExportFormat::kPcd, "map.pcd");
 }
 
 }  // namespace emvlio::server

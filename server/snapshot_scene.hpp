@@ -20,7 +20,7 @@ render::View view_for(const RenderRequest& request);
 // deterministically (render::encode_png).
 RenderFactory make_snapshot_render_factory(const render::RenderParams& params);
 
-// map.glb, map.ply (binary), map.obj (+ map.mtl) and map.pcd (unless the runner wrote one)
+// map.glb, map.ply (binary), map.obj (+ map.mtl)
 // from the final snapshot, each written atomically into dir.
 void write_mesh_exports(const odometry::OdometrySnapshot& snapshot, const std::string& dir,
                         const render::RenderParams& params);

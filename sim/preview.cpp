@@ -40,9 +40,9 @@ render::Image top_view(const Simulation& sim, int size_px) {
   const auto poses = sim.ground_truth(20.0);
   for (int pass = 0; pass < 2; ++pass)
     for (const auto& p : poses)
-      dot(img, render::project(cam, T_cam_world * p.T_world_body.translation()), pass == 0 ? 3 : 1,
+      dot(img, render::project(cam, T_cam_world * p.T_world_imu.translation()), pass == 0 ? 3 : 1,
           pass == 0 ? 255 : 0);
-  if (!poses.empty()) dot(img, render::project(cam, T_cam_world * poses.front().T_world_body.translation()), 7, 255);
+  if (!poses.empty()) dot(img, render::project(cam, T_cam_world * poses.front().T_world_imu.translation()), 7, 255);
   return img;
 }
 

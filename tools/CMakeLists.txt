@@ -6,19 +6,15 @@ add_executable(emvlio
   bench/bench_map.cpp)
 target_include_directories(emvlio PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(emvlio PRIVATE EMVLIO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-target_link_libraries(emvlio PRIVATE emvlio_io emvlio_warnings benchmark::benchmark)
+target_link_libraries(emvlio PRIVATE emvlio_io emvlio_eval emvlio_warnings benchmark::benchmark)
 target_sources(emvlio PRIVATE bench/bench_eval.cpp)
 target_link_libraries(emvlio PRIVATE emvlio_map)
 target_sources(emvlio PRIVATE bench/bench_render.cpp)
 target_sources(emvlio PRIVATE bench/bench_io.cpp)
 target_link_libraries(emvlio PRIVATE emvlio_render emvlio_export)
 
-# The LIO run loop shared by `emvlio run`, `emvlio bench lio` and the integration tests.
-emvlio_add_library(emvlio_lio_runner
-  SOURCES lio_runner.cpp
-  PUBLIC emvlio_io emvlio_odometry
-  PRIVATE nlohmann_json::nlohmann_json)
-target_link_libraries(emvlio PRIVATE emvlio_lio_runner emvlio_lidar emvlio_sim)
+# The run layer (runner/): `emvlio run`, `emvlio bench lio`.
+target_link_libraries(emvlio PRIVATE emvlio_runner emvlio_lidar emvlio_sim)
 target_sources(emvlio PRIVATE bench/bench_lio.cpp)
 target_sources(emvlio PRIVATE bench/bench_lidar.cpp)
 target_link_libraries(emvlio PRIVATE emvlio_lidar emvlio_registration emvlio_map)

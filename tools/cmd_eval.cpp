@@ -1,12 +1,12 @@
 // emvlio eval: APE and RPE between a ground-truth and an estimated trajectory, with evo's
-// definitions (estimator/io/evaluation.hpp; docs/EVALUATION.md), printed as tables and
+// definitions (estimator/eval/evaluation.hpp; docs/EVALUATION.md), printed as tables and
 // optionally written as JSON.
 #include <iostream>
 
 #include "estimator/common/rig.hpp"
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
-#include "estimator/io/evaluation.hpp"
+#include "estimator/eval/evaluation.hpp"
 #include "estimator/io/trajectory_io.hpp"
 #include "tools/args.hpp"
 #include "tools/commands.hpp"
@@ -68,9 +68,9 @@ int run_eval(const Args& args) {
       c.gt_format != "auto"     ? parse_format(c.gt_format, "--gt-format")
       : ends_with(c.gt, ".csv") ? io::TrajectoryFormat::kNewerCollegeCsv
                                 : est_format;
-  io::EvaluationParams params;
-  params.alignment = parse_choice(io::kAlignmentNames, c.align, "--align");
-  params.rpe_delta_unit = parse_choice(io::kDeltaUnitNames, c.delta_unit, "--delta-unit");
+  eval::EvaluationParams params;
+  params.alignment = parse_choice(eval::kAlignmentNames, c.align, "--align");
+  params.rpe_delta_unit = parse_choice(eval::kDeltaUnitNames, c.delta_unit, "--delta-unit");
   params.rpe_delta = c.delta;
   params.max_diff_s = c.max_diff;
   params.time_offset_s = c.t_offset;
@@ -86,11 +86,11 @@ int run_eval(const Args& args) {
     const auto rig = io::load_params_file<common::RigParams>(c.rig);
     gt = io::groundtruth_to_imu(gt, rig.T_imu_groundtruth);
   }
-  const io::EvaluationResult result = io::evaluate(gt, est, params);
+  const eval::EvaluationResult result = eval::evaluate(gt, est, params);
   std::cout << "ground truth: " << c.gt << "\nestimate:     " << c.est << "\n"
-            << io::format_tables(result);
+            << eval::format_tables(result);
   if (!c.json.empty()) {
-    io::write_file_atomically(c.json, io::to_json(result));
+    io::write_file_atomically(c.json, eval::to_json(result));
     std::cout << "\nwrote " << c.json << "\n";
   }
   return 0;

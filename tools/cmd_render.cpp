@@ -46,8 +46,8 @@ render::Rgba parse_rgb(const std::string& text) {
 render::Polyline read_path(const std::string& path, std::optional<Eigen::Isometry3d>* last) {
   const io::Trajectory poses = io::read_tum(path);
   render::Polyline line;
-  for (const auto& pose : poses) line.points.push_back(pose.T_world_body.translation());
-  if (last != nullptr && !poses.empty()) *last = poses.back().T_world_body;
+  for (const auto& pose : poses) line.points.push_back(pose.T_world_imu.translation());
+  if (last != nullptr && !poses.empty()) *last = poses.back().T_world_imu;
   return line;
 }
 

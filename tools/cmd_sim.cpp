@@ -176,7 +176,7 @@ int run_sim(const Args& args) {
     pipe.finish();
   }
   io::Trajectory gt = sim->ground_truth(200.0);
-  for (auto& pose : gt) pose.T_world_body = pose.T_world_body * rig.T_imu_groundtruth;
+  for (auto& pose : gt) pose.T_world_imu = pose.T_world_imu * rig.T_imu_groundtruth;
   writer->write_groundtruth(gt);
   writer->close();
   io::write_file_atomically(a.out + "/scenario.yaml", io::params_to_yaml(scenario));

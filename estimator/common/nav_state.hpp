@@ -1,5 +1,7 @@
 #pragma once
 // The navigation state of the IMU (body) frame in the world frame (z up, gravity along -z).
+#include <vector>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -30,7 +32,9 @@ struct NavState {
 // A timestamped pose, the unit of trajectories (estimated and ground truth).
 struct StampedPose {
   Timestamp stamp = 0;
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();
 };
+
+using Trajectory = std::vector<StampedPose>;
 
 }  // namespace emvlio::common

@@ -2,6 +2,7 @@
 // Time in emvlio: int64 nanoseconds since an arbitrary epoch (ROS time for bags, the scenario
 // start for the simulator). Seconds as double appear only inside math.
 #include <cstdint>
+#include <string>
 
 namespace emvlio::common {
 
@@ -17,5 +18,8 @@ constexpr Duration from_seconds(double s) {
   const double ns = s * 1e9;
   return static_cast<Duration>(ns < 0 ? ns - 0.5 : ns + 0.5);
 }
+
+// Text of a stamp in seconds, exact: "-12.000000500" for -12000000500 ns.
+std::string format_seconds(Timestamp stamp);
 
 }  // namespace emvlio::common

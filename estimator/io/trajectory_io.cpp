@@ -85,8 +85,8 @@ Eigen::Quaterniond normalized_quaternion(double qx, double qy, double qz, double
 StampedPose make_pose(Timestamp stamp, const Eigen::Quaterniond& q, const Eigen::Vector3d& t) {
   StampedPose p;
   p.stamp = stamp;
-  p.T_world_body.linear() = q.toRotationMatrix();
-  p.T_world_body.translation() = t;
+  p.T_world_imu.linear() = q.toRotationMatrix();
+  p.T_world_imu.translation() = t;
   return p;
 }
 
@@ -139,17 +139,6 @@ std::string format_double(double v) {
 
 }  // namespace
 
-std::string format_seconds(Timestamp stamp) {
-  const bool negative = stamp < 0;
-  // Work with the magnitude split into whole seconds and nanoseconds (no overflow at INT64_MIN
-  // since |stamp| / 1e9 and |stamp| % 1e9 are taken before negation).
-  const long long whole = static_cast<long long>(stamp / common::kNanosPerSecond);
-  const long long frac = static_cast<long long>(stamp % common::kNanosPerSecond);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%s%lld.%09lld", negative ? "-" : "", std::llabs(whole),
-                std::llabs(frac));
-  return buf;
-}
 
 bool parse_seconds(const std::string& text, Timestamp& stamp) {
   std::size_t i = 0;
@@ -221,8 +210,8 @@ Trajectory read_tum(const std::string& path) {
 void write_tum(std::ostream& out, const Trajectory& trajectory) {
   out << "# timestamp tx ty tz qx qy qz qw\n";
   for (const StampedPose& p : trajectory) {
-    const Eigen::Quaterniond q(p.T_world_body.linear());
-    const Eigen::Vector3d t = p.T_world_body.translation();
+    const Eigen::Quaterniond q(p.T_world_imu.linear());
+    const Eigen::Vector3d t = p.T_world_imu.translation();
     out << format_seconds(p.stamp);
     for (double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()})
       out << ' ' << format_double(v);
@@ -254,8 +243,8 @@ Trajectory parse_kitti(std::istream& in, const std::string& source) {
       throw TrajectoryFormatError(source, line, "the 3x3 part is not a rotation matrix");
     StampedPose p;
     p.stamp = static_cast<Timestamp>(out.size()) * common::kNanosPerSecond;
-    p.T_world_body.linear() = R;
-    p.T_world_body.translation() = Eigen::Vector3d(v[3], v[7], v[11]);
+    p.T_world_imu.linear() = R;
+    p.T_world_imu.translation() = Eigen::Vector3d(v[3], v[7], v[11]);
     out.push_back(p);
   });
   return out;
@@ -295,7 +284,7 @@ Trajectory read_kitti(const std::string& path, const std::string& times_path) {
 
 void write_kitti(std::ostream& out, const Trajectory& trajectory) {
   for (const StampedPose& p : trajectory) {
-    const Eigen::Matrix<double, 3, 4> M = p.T_world_body.matrix().topRows<3>();
+    const Eigen::Matrix<double, 3, 4> M = p.T_world_imu.matrix().topRows<3>();
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 4; ++c) out << (r + c == 0 ? "" : " ") << format_double(M(r, c));
     out << '\n';
@@ -359,14 +348,14 @@ Trajectory read_trajectory(const std::string& path, TrajectoryFormat format,
 
 Trajectory change_body_frame(const Trajectory& trajectory, const Eigen::Isometry3d& T_body_new) {
   Trajectory out = trajectory;
-  for (StampedPose& p : out) p.T_world_body = p.T_world_body * T_body_new;
+  for (StampedPose& p : out) p.T_world_imu = p.T_world_imu * T_body_new;
   return out;
 }
 
 Trajectory change_world_frame(const Eigen::Isometry3d& T_newworld_world,
                               const Trajectory& trajectory) {
   Trajectory out = trajectory;
-  for (StampedPose& p : out) p.T_world_body = T_newworld_world * p.T_world_body;
+  for (StampedPose& p : out) p.T_world_imu = T_newworld_world * p.T_world_imu;
   return out;
 }
 

@@ -25,7 +25,7 @@
 
 namespace emvlio::io {
 
-using Trajectory = std::vector<common::StampedPose>;
+using Trajectory = common::Trajectory;
 
 class TrajectoryFormatError : public std::runtime_error {
  public:
@@ -65,7 +65,7 @@ Trajectory parse_newer_college_csv(std::istream& in, const std::string& source);
 Trajectory read_trajectory(const std::string& path, TrajectoryFormat format,
                            const std::string& times_path = {});
 
-// Frame offsets. change_body_frame: T_world_new = T_world_body * T_body_new for every pose.
+// Frame offsets. change_body_frame: T_world_new = T_world_body * T_body_new (body: the trajectory's own frame) for every pose.
 // change_world_frame: T_newworld_body = T_newworld_world * T_world_body.
 Trajectory change_body_frame(const Trajectory& trajectory, const Eigen::Isometry3d& T_body_new);
 Trajectory change_world_frame(const Eigen::Isometry3d& T_newworld_world,
@@ -76,8 +76,7 @@ Trajectory change_world_frame(const Eigen::Isometry3d& T_newworld_world,
 Trajectory groundtruth_to_imu(const Trajectory& groundtruth,
                               const Eigen::Isometry3d& T_imu_groundtruth);
 
-// Text of a stamp in seconds, exact: "-12.000000500" for -12000000500 ns.
-std::string format_seconds(common::Timestamp stamp);
+using common::format_seconds;  // exact text of a stamp in seconds (common/time.hpp)
 // Parses decimal seconds ("1626.5", "-0.25", "1.036e-01") to ns; false when not a number.
 bool parse_seconds(const std::string& text, common::Timestamp& stamp);
 

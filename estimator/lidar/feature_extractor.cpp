@@ -118,13 +118,13 @@ void FeatureExtractor::select_in_ring(std::size_t b, std::size_t e) {
 }
 
 void FeatureExtractor::extract(const RangeImage& image, const NoiseRemoval& kept,
-                               const Eigen::Isometry3d& T_body_lidar, FeatureCloud& out) {
+                               const Eigen::Isometry3d& T_imu_lidar, FeatureCloud& out) {
   out.clear();
   gather(image, kept);
   edges_raw_.clear();
   planar_raw_.clear();
-  const Eigen::Matrix3f R = T_body_lidar.linear().cast<float>();
-  const Eigen::Vector3f t = T_body_lidar.translation().cast<float>();
+  const Eigen::Matrix3f R = T_imu_lidar.linear().cast<float>();
+  const Eigen::Vector3f t = T_imu_lidar.translation().cast<float>();
   if (params_.mode == FeatureMode::kAllPlanar) {
     for (const auto& p : points_) planar_raw_.push_back(R * p + t);
   } else {

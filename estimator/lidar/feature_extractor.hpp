@@ -14,15 +14,18 @@
 
 #include "estimator/lidar/lidar_params.hpp"
 #include "estimator/lidar/noise_removal.hpp"
-#include "estimator/lidar/point_types.hpp"
+#include "estimator/common/point.hpp"
 #include "estimator/lidar/range_image.hpp"
 #include "estimator/lidar/voxel_filter.hpp"
 
 namespace emvlio::lidar {
 
+using common::Point;
+using common::PointVector;
+
 struct FeatureCloud {
-  PointVector edges;   // body frame
-  PointVector planar;  // body frame
+  PointVector edges;   // IMU frame
+  PointVector planar;  // IMU frame
   void clear() {
     edges.clear();
     planar.clear();
@@ -33,10 +36,10 @@ class FeatureExtractor {
  public:
   explicit FeatureExtractor(FeatureParams params = {}) : params_(params) {}
 
-  // Features of the kept pixels of `image`, moved to the body frame with T_body_lidar (the
+  // Features of the kept pixels of `image`, moved to the IMU frame with T_imu_lidar (the
   // rig's T_imu_lidar). `out` is cleared first; its capacity is reused.
   void extract(const RangeImage& image, const NoiseRemoval& kept,
-               const Eigen::Isometry3d& T_body_lidar, FeatureCloud& out);
+               const Eigen::Isometry3d& T_imu_lidar, FeatureCloud& out);
 
   // Before downsampling, of the last extract() (for stats and tests).
   std::size_t edge_candidates() const { return edges_raw_.size(); }

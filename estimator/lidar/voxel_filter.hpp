@@ -8,9 +8,12 @@
 
 #include <Eigen/Core>
 
-#include "estimator/lidar/point_types.hpp"
+#include "estimator/common/point.hpp"
 
 namespace emvlio::lidar {
+
+using common::Point;
+using common::PointVector;
 
 class VoxelFilter {
  public:

@@ -9,10 +9,12 @@
 
 #include <Eigen/Core>
 
+#include "estimator/common/point.hpp"
+
 namespace emvlio::map {
 
-using Point = Eigen::Vector3f;
-using PointVector = std::vector<Point, Eigen::aligned_allocator<Point>>;
+using common::Point;
+using common::PointVector;
 
 struct Neighbor {
   Point point;

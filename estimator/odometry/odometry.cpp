@@ -1,295 +1,202 @@
 #include "estimator/odometry/odometry.hpp"
 
-#include <sstream>
 #include <utility>
 
-#include "estimator/common/lie.hpp"
 #include "estimator/imu/static_initializer.hpp"
 
 namespace emvlio::odometry {
 
+namespace {
+RunRecordParams record_params(const SnapshotParams& p) {
+  RunRecordParams r;
+  r.max_trajectory_poses = static_cast<std::size_t>(p.max_trajectory_poses);
+  r.max_map_points = static_cast<std::size_t>(p.max_map_points);
+  r.map_voxel_m = p.map_voxel_m;
+  return r;
+}
+}  // namespace
+
 Odometry::Odometry(const EstimatorParams& params, const common::RigParams& rig,
                    std::vector<common::CameraParams> cameras)
     : params_(params),
-      rig_(rig),
+      gravity_mps2_(rig.imu.gravity_mps2),
       cameras_(std::move(cameras)),
-      gravity_(0.0, 0.0, -rig.imu.gravity_mps2),
-      frontend_(rig.lidar, params.lidar),
-      matcher_(params.lio.scan_match, params.lio.nns_skip),
-      map_(params.lio.map_structure, params.map, params.lio.keyframes),
-      smoother_(params.lio.smoother, rig.imu),
-      preintegration_(rig.imu, common::ImuBias{}) {}
+      lio_(params, rig),
+      health_monitor_(params.lio.health),
+      record_(record_params(params.lio.snapshot)) {}
 
-Odometry::~Odometry() = default;
-
-int Odometry::process(const common::ImuSample& imu) {
-  ++counters_.imu_samples;
-  if (!imu_.push(imu)) ++counters_.imu_out_of_order;
+std::vector<ScanReport> Odometry::process(const common::ImuSample& imu) {
+  ++record_.counters().imu_samples;
+  if (!sync_.push(imu)) ++record_.counters().imu_out_of_order;
   return drain(false);
 }
 
-int Odometry::process(const common::LidarScan& scan) {
-  ++counters_.scans_received;
-  pending_.push_back(scan);
+std::vector<ScanReport> Odometry::process(const common::LidarScan& scan) {
+  ++record_.counters().scans_received;
+  sync_.push(scan);
   return drain(false);
 }
 
-int Odometry::process(const common::CameraImage& /*image*/) {
-  ++counters_.camera_images;  // the VIO issue consumes images; the LIO does not
-  return 0;
+std::vector<ScanReport> Odometry::process(const common::CameraImage& /*image*/) {
+  ++record_.counters().camera_images;  // the VIO consumes images; the LIO does not
+  return {};
 }
 
-int Odometry::finish() { return drain(true); }
+std::vector<ScanReport> Odometry::finish() { return drain(true); }
 
-// A scan is processed once the IMU reaches its end, so deskew and prediction never
-// extrapolate (unless forced at the end of input).
-int Odometry::drain(bool force) {
-  int done = 0;
-  while (!pending_.empty()) {
-    const common::LidarScan& scan = pending_.front();
-    const common::Timestamp end = lidar::Deskewer::scan_end(scan);
-    if (!force && (imu_.empty() || imu_.newest() < end)) break;
-    if (initialized_ || try_initialize(scan)) {
-      process_scan(scan);
-      ++done;
+std::vector<ScanReport> Odometry::drain(bool force) {
+  std::vector<ScanReport> done;
+  while (auto scan = sync_.pop_ready(force)) {
+    if (health_ == Health::kFailed) {
+      ++record_.counters().scans_after_failure;
+    } else if (initialized_ || try_initialize(scan->scan)) {
+      done.push_back(process_scan(*scan));
+      record_.add(done.back());
     } else {
-      ++counters_.scans_skipped_initializing;
+      ++record_.counters().scans_skipped_initializing;
     }
-    pending_.pop_front();
   }
   return done;
 }
 
 bool Odometry::try_initialize(const common::LidarScan& scan) {
-  const auto init = imu::static_initialize(imu_, params_.lio.init, rig_.imu.gravity_mps2);
+  const auto init = imu::static_initialize(sync_.imu(), params_.lio.init, gravity_mps2_);
   if (!init) return false;
   state_ = common::NavState{};
   state_.stamp = scan.stamp;  // world frame: the IMU at the first scan's start, zero yaw
   state_.q_world_imu = init->q_world_imu;
   state_.bias = init->bias;
-  counters_.static_initialization = init->was_static;
+  record_.counters().static_initialization = init->was_static;
   initialized_ = true;
   return true;
 }
 
-// The paper's LIO, one line per stage.
-void Odometry::process_scan(const common::LidarScan& scan) {
-  ScanReport report;
+// The paper's LIO on one scan, then what its outcome means for the run.
+ScanReport Odometry::process_scan(const TimedScan& scan) {
   const Stopwatch total;
   const ThreadCpuStopwatch total_cpu;
-  const common::Timestamp end = lidar::Deskewer::scan_end(scan);
-  report.stamp = end;
-
-  Stopwatch t;
-  const ThreadCpuStopwatch prehandle_cpu;
-  predict(scan.stamp, end);  // IMU propagation at IMU rate + preintegration
-  const lidar::FrontendResult fe = frontend_.process(  // deskew, range image, noise, features
-      scan, [this](common::Timestamp s) { return poses_.at(s); }, features_);
-  report.prehandle_ms = t.ms() - fe.timings.features_ms;
-  report.prehandle_cpu_ms = prehandle_cpu.ms() - fe.timings.features_cpu_ms;
-  report.noise_removal_ms = fe.timings.noise_removal_ms;
-  report.features_ms = fe.timings.features_ms;
-  report.points_input = fe.input_points;
-  report.points_projected = fe.projected_points;
-  report.points_after_noise_removal = fe.noise.kept;
-  report.edge_points = features_.edges.size();
-  report.planar_points = features_.planar.size();
-
-  const Eigen::Isometry3d guess = initial_guess(end);  // IMU prediction, or the VIO's
-  if (map_empty_) {  // the first scan makes the map
-    map_.prepare(guess);
-    map_.add_if_keyframe(end, guess, features_.edges, features_.planar);
-    map_empty_ = false;
-    smoother_.initialize(predicted_);
-    state_ = predicted_;
-    report.keyframe = true;
+  const LioScanResult r = lio_.process(scan.scan, scan.end, sync_.imu(), state_, guess_provider_);
+  sync_.drop_imu_before(scan.end - common::kNanosPerSecond);  // keep 1 s for re-initialization
+  ScanReport report = report_of(r);
+  if (r.first_scan) {
+    state_ = r.predicted;
     health_ = Health::kOk;
   } else {
-    const ThreadCpuStopwatch mapping_cpu;
-    report.keyframe_extraction_ms = map_.prepare(guess);  // kd_tree: maps from nearby keyframes
-    const ThreadCpuStopwatch match_cpu;
-    const registration::ScanMatchResult match = matcher_.match(  // scan-to-map, NNS condition
-        features_.edges, features_.planar, &map_.edge_map(), &map_.planar_map(), guess);
-    report.optimization_cpu_ms = match_cpu.ms();
-    report.optimization_ms = match.optimization_ms;
-    report.nns_ms = match.nns_ms;
-    report.iterations = match.iterations;
-    report.nns_calls = match.nns_calls;
-    report.knn_queries = match.knn_queries;
-    report.correspondences = match.edge_correspondences + match.planar_correspondences;
-    report.converged = match.converged;
-    report.degenerate = match.degenerate;
-    const bool trusted = accept_match(match, guess, report);
-    t = Stopwatch();
-    fuse(trusted ? match.T_world_body : guess, trusted, report);  // IMU smoother
-    report.smoother_ms = t.ms();
-    t = Stopwatch();
-    if (trusted)  // map update (keyframe selection inside)
-      report.keyframe =
-          map_.add_if_keyframe(end, match.T_world_body, features_.edges, features_.planar);
-    report.map_update_ms = t.ms();
-    const double worker_ms = map_worker_cpu_ms();
-    report.mapping_cpu_ms = mapping_cpu.ms() + (worker_ms - map_worker_cpu_ms_seen_);
-    map_worker_cpu_ms_seen_ = worker_ms;
+    apply(health_monitor_.assess(r.verdict.trusted, r.smoother->diverged, r.smoother->reason), r,
+          report);
   }
+  report.health = health_;
+  report.T_world_imu = state_.T_world_imu();
   report.total_ms = total.ms();
   report.total_cpu_ms = total_cpu.ms();
-  record(std::move(report));
+  if (r.keyframe) add_keyframe_to_map_sample(r.first_scan ? r.guess : r.match->T_world_imu);
+  last_pose_ = {report.stamp, report.T_world_imu};
+  has_last_pose_ = true;
+  return report;
 }
 
-// Propagates the newest state through the IMU to the scan end (the pose table deskew reads)
-// and preintegrates the same intervals for the smoother.
-void Odometry::predict(common::Timestamp scan_start, common::Timestamp scan_end) {
-  const common::Timestamp from = std::min(state_.stamp, scan_start);
-  imu_.intervals(state_.stamp, scan_end, intervals_);
-  poses_.clear();
-  if (from < state_.stamp) poses_.add(from, state_.T_world_imu());  // overlap: hold the pose
-  predicted_ = imu::propagate(state_, intervals_, gravity_, &poses_);
-  predicted_.stamp = scan_end;
-  preintegration_.reset(state_.bias);
-  for (const auto& iv : intervals_) preintegration_.integrate(iv.acc, iv.gyro, iv.dt);
-  imu_.drop_before(scan_end - common::kNanosPerSecond);  // keep 1 s for re-initialization
-}
-
-Eigen::Isometry3d Odometry::initial_guess(common::Timestamp scan_end) const {
-  if (guess_provider_)
-    if (auto g = guess_provider_->initial_guess(scan_end)) return *g;
-  return predicted_.T_world_imu();
-}
-
-// Too few correspondences, or a correction far beyond what the IMU allows, is not trusted.
-bool Odometry::accept_match(const registration::ScanMatchResult& match,
-                            const Eigen::Isometry3d& guess, ScanReport& report) const {
-  report.match_ok = match.ok;
-  if (!match.ok) {
-    report.event = "too few correspondences (" + std::to_string(report.correspondences) + ")";
-    return false;
-  }
-  const Eigen::Isometry3d d = guess.inverse() * match.T_world_body;
-  const auto& h = params_.lio.health;
-  if (d.translation().norm() > h.max_correction_m ||
-      common::rotation_angle(d.linear()) > h.max_correction_rad) {
-    std::ostringstream why;
-    why << "scan match moved the prediction by " << d.translation().norm() << " m";
-    report.event = why.str();
-    return false;
-  }
-  return true;
-}
-
-void Odometry::fuse(const Eigen::Isometry3d& T_world_imu, bool trusted, ScanReport& report) {
-  backend::PoseMeasurement m;
-  m.stamp = report.stamp;
-  m.T_world_imu = T_world_imu;
-  m.degenerate = !trusted || report.degenerate;
-  const backend::SmootherResult r = smoother_.add(preintegration_, m);
-  report.smoother_iterations = r.iterations;
-  consecutive_bad_ = trusted ? 0 : consecutive_bad_ + 1;
-  if (r.diverged) {
-    reinitialize(T_world_imu, "smoother diverged: " + r.reason, report);
-  } else if (consecutive_bad_ >= params_.lio.health.max_consecutive_bad_scans) {
-    reinitialize(T_world_imu, std::to_string(consecutive_bad_) + " bad scans in a row", report);
-  } else {
-    state_ = r.state;
-    health_ = trusted ? Health::kOk : Health::kDegraded;
-    if (!trusted) ++counters_.scans_degraded;
+void Odometry::apply(const HealthDecision& decision, const LioScanResult& r, ScanReport& report) {
+  switch (decision.action) {
+    case HealthAction::kAccept:
+      state_ = r.smoother->state;
+      health_ = decision.health;
+      if (!r.verdict.trusted) ++record_.counters().scans_degraded;
+      return;
+    case HealthAction::kReinitialize:
+      state_ = reinitialized_state(r.measured, r.stamp);
+      lio_.restart(state_);
+      health_ = Health::kReinitializing;
+      ++record_.counters().reinitializations;
+      report.event = "reinitialized: " + decision.reason;
+      return;
+    case HealthAction::kGiveUp:
+      state_ = reinitialized_state(r.measured, r.stamp);
+      health_ = Health::kFailed;
+      failure_ = decision.reason;
+      report.event = "failed: " + decision.reason;
+      return;
   }
 }
 
-// Restart the smoother at the current pose, at rest-free velocity from the last two poses and
-// the last biases within bounds; the map is kept.
-void Odometry::reinitialize(const Eigen::Isometry3d& T_world_imu, const std::string& why,
-                            ScanReport& report) {
+// The state a restart begins from: the scan's pose, the velocity of the last two poses (zero
+// when implausible) and the last biases when within bounds; the map is kept.
+common::NavState Odometry::reinitialized_state(const Eigen::Isometry3d& T_world_imu,
+                                               common::Timestamp stamp) const {
   common::NavState s;
-  s.stamp = report.stamp;
+  s.stamp = stamp;
   s.q_world_imu = Eigen::Quaterniond(T_world_imu.linear()).normalized();
   s.p_world_imu = T_world_imu.translation();
-  if (!trajectory_.empty()) {
-    const auto& last = trajectory_.back();
-    const double dt = common::to_seconds(report.stamp - last.stamp);
-    if (dt > 0.0) s.v_world = (s.p_world_imu - last.T_world_body.translation()) / dt;
+  if (has_last_pose_) {
+    const double dt = common::to_seconds(stamp - last_pose_.stamp);
+    if (dt > 0.0) s.v_world = (s.p_world_imu - last_pose_.T_world_imu.translation()) / dt;
   }
   const auto& sp = params_.lio.smoother;
   if (!(s.v_world.norm() < sp.max_velocity_mps)) s.v_world.setZero();
   if (state_.bias.acc.norm() < sp.max_acc_bias && state_.bias.gyro.norm() < sp.max_gyro_bias)
     s.bias = state_.bias;
-  smoother_.initialize(s);
-  state_ = s;
-  consecutive_bad_ = 0;
-  health_ = Health::kReinitializing;
-  ++counters_.reinitializations;
-  report.event = "reinitialized: " + why;
+  return s;
 }
 
-// CPU time of the maps' own threads so far (the ikd-Tree's rebuilds that were swapped in).
-double Odometry::map_worker_cpu_ms() const {
-  const std::int64_t ns = map_.planar_map().background_cpu_ns() + map_.edge_map().background_cpu_ns();
-  return 1e-6 * static_cast<double>(ns);
-}
-
-namespace {
-// The stages of stats.json and the snapshot, and the ScanReport field each one samples.
-constexpr std::pair<const char*, double ScanReport::*> kStageFields[] = {
-    {"prehandle", &ScanReport::prehandle_ms},
-    {"noise_removal", &ScanReport::noise_removal_ms},
-    {"features", &ScanReport::features_ms},
-    {"nns", &ScanReport::nns_ms},
-    {"optimization", &ScanReport::optimization_ms},
-    {"smoother", &ScanReport::smoother_ms},
-    {"keyframe_extraction", &ScanReport::keyframe_extraction_ms},
-    {"map_update", &ScanReport::map_update_ms},
-    {"total", &ScanReport::total_ms},
-    {"optimization_cpu", &ScanReport::optimization_cpu_ms},
-    {"total_cpu", &ScanReport::total_cpu_ms},
-    {"prehandle_cpu", &ScanReport::prehandle_cpu_ms},
-    {"mapping_cpu", &ScanReport::mapping_cpu_ms},
-};
-}  // namespace
-
-void Odometry::record(ScanReport report) {
-  report.health = health_;
-  trajectory_.push_back({report.stamp, state_.T_world_imu()});
-  for (const auto& [stage, field] : kStageFields) stage_stats_.add(stage, report.*field);
-  reports_.push_back(std::move(report));
-  ++counters_.scans_processed;
-  ++version_;
-}
-
-map::PointVector Odometry::map_points() const {
-  map::PointVector out;
-  if (map_.structure() == map::MapStructure::kIkdTree) {
-    out = map_.planar_map().points();
-    const map::PointVector edges = map_.edge_map().points();
-    out.insert(out.end(), edges.begin(), edges.end());
-    return out;
-  }
-  // kd_tree: every stored keyframe in the world frame (the per-scan map is only a local part).
-  for (const auto& kf : map_.keyframes()) {
-    const Eigen::Matrix3f R = kf.T_world_body.linear().cast<float>();
-    const Eigen::Vector3f t = kf.T_world_body.translation().cast<float>();
-    for (const auto& p : kf.planar) out.push_back(R * p + t);
-    for (const auto& p : kf.edges) out.push_back(R * p + t);
-  }
-  return out;
+void Odometry::add_keyframe_to_map_sample(const Eigen::Isometry3d& T_world_imu) {
+  const Eigen::Isometry3f T = T_world_imu.cast<float>();
+  common::PointVector world;
+  const lidar::FeatureCloud& f = lio_.features();
+  world.reserve(f.planar.size() + f.edges.size());
+  for (const auto& p : f.planar) world.push_back(T * p);
+  for (const auto& p : f.edges) world.push_back(T * p);
+  record_.add_map_points(world);
 }
 
 std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   auto s = std::make_shared<OdometrySnapshot>();
-  s->version = version_;
-  s->stamp = reports_.empty() ? 0 : reports_.back().stamp;
-  s->scans_processed = counters_.scans_processed;
+  s->version = record_.version();
+  s->stamp = record_.newest_stamp();
+  s->scans_processed = record_.counters().scans_processed;
   s->health = health_;
   s->state = state_;
-  if (params_.lio.snapshot.keep_trajectory) s->trajectory = trajectory_;
-  for (const auto& kf : map_.keyframes()) s->keyframes.push_back({kf.stamp, kf.T_world_body});
-  const map::PointVector pts = map_points();
-  const std::size_t max_pts = static_cast<std::size_t>(params_.lio.snapshot.max_map_points);
-  const std::size_t stride = max_pts == 0 ? 0 : (pts.size() + max_pts - 1) / std::max<std::size_t>(max_pts, 1);
-  if (stride > 0)
-    for (std::size_t i = 0; i < pts.size(); i += stride) s->map_points.push_back(pts[i]);
-  s->stage_timings = stage_stats_.summaries();
+  if (params_.lio.snapshot.keep_trajectory) s->trajectory = record_.trajectory().poses();
+  s->keyframes = lio_.keyframe_poses();
+  const common::PointVector& sample = record_.map().points();
+  s->map_points.assign(sample.begin(), sample.end());
+  s->stage_timings = record_.stage_stats().summaries();
   for (const auto& c : cameras_) s->cameras.push_back({c.id, Health::kInitializing, 0});
   return s;
+}
+
+ScanReport report_of(const LioScanResult& r) {
+  ScanReport report;
+  report.stamp = r.stamp;
+  report.guess_from_provider = r.guess_from_provider;
+  report.keyframe = r.keyframe;
+  report.event = r.verdict.trusted ? "" : r.verdict.reason;
+  report.points_input = r.frontend.input_points;
+  report.points_projected = r.frontend.projected_points;
+  report.points_after_noise_removal = r.frontend.noise.kept;
+  report.edge_points = r.frontend.edge_points;
+  report.planar_points = r.frontend.planar_points;
+  report.noise_removal_ms = r.frontend.timings.noise_removal_ms;
+  report.features_ms = r.frontend.timings.features_ms;
+  report.prehandle_ms = r.times.prehandle_ms;
+  report.prehandle_cpu_ms = r.times.prehandle_cpu_ms;
+  report.keyframe_extraction_ms = r.times.keyframe_extraction_ms;
+  report.optimization_cpu_ms = r.times.optimization_cpu_ms;
+  report.smoother_ms = r.times.smoother_ms;
+  report.map_update_ms = r.times.map_update_ms;
+  report.mapping_cpu_ms = r.times.mapping_cpu_ms;
+  if (r.match) {
+    const registration::ScanMatchResult& m = *r.match;
+    report.optimization_ms = m.optimization_ms;
+    report.nns_ms = m.nns_ms;
+    report.iterations = m.iterations;
+    report.nns_calls = m.nns_calls;
+    report.knn_queries = m.knn_queries;
+    report.correspondences = m.edge_correspondences + m.planar_correspondences;
+    report.match_ok = m.ok;
+    report.converged = m.converged;
+    report.degenerate = m.degenerate;
+  }
+  if (r.smoother) report.smoother_iterations = r.smoother->iterations;
+  return report;
 }
 
 }  // namespace emvlio::odometry

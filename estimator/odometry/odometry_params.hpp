@@ -11,23 +11,36 @@ struct HealthParams {
   // A match that moves the IMU prediction farther than this is distrusted (degraded) [m, rad].
   double max_correction_m = 2.0;
   double max_correction_rad = 0.5;
+  // The estimator gives up (health failed, later scans are not processed) when it must
+  // re-initialize again after this many re-initializations without one trusted scan between.
+  int max_reinitializations_without_recovery = 3;
 
   template <class V>
   void visit(V& v) {
     v.field("max_consecutive_bad_scans", max_consecutive_bad_scans, common::Limits<int>{1, 100000});
     v.field("max_correction_m", max_correction_m, common::Limits<double>{0.01, 1000.0});
     v.field("max_correction_rad", max_correction_rad, common::Limits<double>{0.001, 3.15});
+    v.field("max_reinitializations_without_recovery", max_reinitializations_without_recovery,
+            common::Limits<int>{0, 1000000});
   }
 };
 
+// What the snapshots carry, bounded so that building one costs the same after an hour as
+// after a minute: a voxel sample of everything mapped (first point per voxel; the voxel
+// doubles whenever the sample would exceed max_map_points) and an evenly decimated
+// trajectory of at most max_trajectory_poses (plus the newest).
 struct SnapshotParams {
-  int max_map_points = 200000;  // the snapshot's map is decimated to at most this many
+  int max_map_points = 200000;
+  double map_voxel_m = 0.2;
   bool keep_trajectory = true;
+  int max_trajectory_poses = 4096;
 
   template <class V>
   void visit(V& v) {
     v.field("max_map_points", max_map_points, common::Limits<int>{0, 100000000});
+    v.field("map_voxel_m", map_voxel_m, common::Limits<double>{0.001, 100.0});
     v.field("keep_trajectory", keep_trajectory);
+    v.field("max_trajectory_poses", max_trajectory_poses, common::Limits<int>{2, 10000000});
   }
 };
 

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "estimator/common/time.hpp"
 #include "estimator/odometry/odometry_snapshot.hpp"
 
@@ -11,6 +13,7 @@ namespace emvlio::odometry {
 
 struct ScanReport {
   common::Timestamp stamp = 0;      // scan end
+  Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();  // the estimate at the scan end
   std::size_t points_input = 0;     // raw returns
   std::size_t points_projected = 0; // valid range-image pixels (before noise removal)
   std::size_t points_after_noise_removal = 0;
@@ -24,6 +27,7 @@ struct ScanReport {
   bool converged = false;
   bool degenerate = false;
   bool keyframe = false;
+  bool guess_from_provider = false;  // scan matching started from the InitialGuessProvider's pose
   int smoother_iterations = 0;
   Health health = Health::kOk;
   std::string event;  // "" or what happened ("reinitialized: velocity 41 m/s > 30", ...)
@@ -56,6 +60,7 @@ struct OdometryCounters {
   std::int64_t scans_degraded = 0;
   std::int64_t camera_images = 0;
   std::int64_t reinitializations = 0;
+  std::int64_t scans_after_failure = 0;  // received after the estimator gave up (not processed)
   bool static_initialization = false;  // false: initialized from a moving window
 };
 

@@ -1,18 +1,123 @@
 #include "estimator/registration/keyframe_map.hpp"
 
 #include <chrono>
+#include <unordered_set>
 
 #include "estimator/common/lie.hpp"
 #include "estimator/map/map_factory.hpp"
+#include "estimator/map/voxel.hpp"
 
 namespace emvlio::registration {
 namespace {
 using Clock = std::chrono::steady_clock;
 
-void append_transformed(const map::PointVector& in, const Eigen::Isometry3d& T, map::PointVector& out) {
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+void append_transformed(const common::PointVector& in, const Eigen::Isometry3d& T, common::PointVector& out) {
   const Eigen::Isometry3f Tf = T.cast<float>();
   for (const auto& p : in) out.push_back(Tf * p);
 }
+
+// LIO-SAM (methods A-C): both maps rebuilt before every scan from the keyframes within
+// surrounding_radius_m of the guess, in the world frame ("keyframe extraction").
+class KeyframeRebuildMaps : public ScanMatchMaps {
+ public:
+  KeyframeRebuildMaps(std::unique_ptr<map::NearestNeighborMap> edges,
+                      std::unique_ptr<map::NearestNeighborMap> planar, const KeyframeParams& params,
+                      double voxel_m)
+      : edges_(std::move(edges)), planar_(std::move(planar)), params_(params), voxel_m_(voxel_m) {}
+
+  double prepare(const Eigen::Isometry3d& T_guess, const std::deque<Keyframe>& keyframes) override {
+    const auto t0 = Clock::now();
+    if (keyframes.empty()) return ms_since(t0);
+    edge_buffer_.clear();
+    planar_buffer_.clear();
+    in_local_map_ = 0;
+    const double r2 = params_.surrounding_radius_m * params_.surrounding_radius_m;
+    for (const auto& kf : keyframes) {
+      if ((kf.T_world_imu.translation() - T_guess.translation()).squaredNorm() > r2) continue;
+      append_transformed(kf.edges, kf.T_world_imu, edge_buffer_);
+      append_transformed(kf.planar, kf.T_world_imu, planar_buffer_);
+      ++in_local_map_;
+    }
+    edges_->rebuild(edge_buffer_);
+    planar_->rebuild(planar_buffer_);
+    return ms_since(t0);
+  }
+
+  void add(const Keyframe&) override {}  // used from the next prepare() on
+
+  // The union of every stored keyframe, one point per map voxel (the first in keyframe order).
+  common::PointVector all_points(const std::deque<Keyframe>& keyframes) const override {
+    common::PointVector all, out;
+    for (const auto& kf : keyframes) {
+      append_transformed(kf.planar, kf.T_world_imu, all);
+      append_transformed(kf.edges, kf.T_world_imu, all);
+    }
+    std::unordered_set<map::VoxelKey, map::VoxelKeyHash> seen;
+    for (const auto& p : all)
+      if (seen.insert(map::voxel_key(p, static_cast<float>(voxel_m_))).second) out.push_back(p);
+    return out;
+  }
+
+  const map::NearestNeighborMap& edge_map() const override { return *edges_; }
+  const map::NearestNeighborMap& planar_map() const override { return *planar_; }
+  std::size_t keyframes_in_local_map() const override { return in_local_map_; }
+
+ private:
+  std::unique_ptr<map::NearestNeighborMap> edges_, planar_;
+  KeyframeParams params_;
+  double voxel_m_;
+  common::PointVector edge_buffer_, planar_buffer_;
+  std::size_t in_local_map_ = 0;
+};
+
+// FAST-LIO2 (method D): a keyframe's points are inserted into incremental maps once; a
+// local-map cube (map::LocalMap) box-deletes what the sensor leaves behind.
+class IncrementalMaps : public ScanMatchMaps {
+ public:
+  IncrementalMaps(std::unique_ptr<map::NearestNeighborMap> edges,
+                  std::unique_ptr<map::NearestNeighborMap> planar, const map::LocalMapParams& local)
+      : edges_(local, std::move(edges)), planar_(local, std::move(planar)) {}
+
+  double prepare(const Eigen::Isometry3d& T_guess, const std::deque<Keyframe>&) override {
+    const auto t0 = Clock::now();
+    const map::Point sensor = T_guess.translation().cast<float>();
+    edges_.update(sensor);
+    planar_.update(sensor);
+    return ms_since(t0);
+  }
+
+  void add(const Keyframe& kf) override {
+    if (!edges_.initialized()) {
+      edges_.update(kf.T_world_imu.translation().cast<float>());
+      planar_.update(kf.T_world_imu.translation().cast<float>());
+    }
+    edge_buffer_.clear();
+    planar_buffer_.clear();
+    append_transformed(kf.edges, kf.T_world_imu, edge_buffer_);
+    append_transformed(kf.planar, kf.T_world_imu, planar_buffer_);
+    edges_.insert(edge_buffer_);
+    planar_.insert(planar_buffer_);
+  }
+
+  common::PointVector all_points(const std::deque<Keyframe>&) const override {
+    common::PointVector out = planar_.map().points();
+    const common::PointVector edges = edges_.map().points();
+    out.insert(out.end(), edges.begin(), edges.end());
+    return out;
+  }
+
+  const map::NearestNeighborMap& edge_map() const override { return edges_.map(); }
+  const map::NearestNeighborMap& planar_map() const override { return planar_.map(); }
+
+ private:
+  map::LocalMap edges_, planar_;
+  common::PointVector edge_buffer_, planar_buffer_;
+};
+
 }  // namespace
 
 bool KeyframeSelector::is_keyframe(const Eigen::Isometry3d& T) const {
@@ -37,81 +142,24 @@ KeyframeMap::KeyframeMap(map::MapStructure structure, const map::MapParams& map_
 
 KeyframeMap::KeyframeMap(map::MapStructure structure, const map::MapParams& map_params,
                          KeyframeParams params, const MapFactory& factory)
-    : structure_(structure), params_(params), selector_(params) {
+    : params_(params), selector_(params) {
   auto edges = factory(params.edge_leaf_m);
   auto planar = factory(map_params.voxel_size_m);
-  if (structure == map::MapStructure::kIkdTree) {
-    edge_local_ = std::make_unique<map::LocalMap>(map_params.local_map, std::move(edges));
-    planar_local_ = std::make_unique<map::LocalMap>(map_params.local_map, std::move(planar));
-    edge_map_ = &edge_local_->map();
-    planar_map_ = &planar_local_->map();
-  } else {
-    edge_owned_ = std::move(edges);
-    planar_owned_ = std::move(planar);
-    edge_map_ = edge_owned_.get();
-    planar_map_ = planar_owned_.get();
-  }
-}
-
-double KeyframeMap::prepare(const Eigen::Isometry3d& T_guess) {
-  const auto t0 = Clock::now();
-  const map::Point sensor = T_guess.translation().cast<float>();
-  if (structure_ == map::MapStructure::kIkdTree) {
-    edge_local_->update(sensor);
-    planar_local_->update(sensor);
-  } else if (!keyframes_.empty()) {
-    // LIO-SAM extractSurroundingKeyFrames: every keyframe near the guess, in the world frame.
-    edge_buffer_.clear();
-    planar_buffer_.clear();
-    keyframes_in_local_map_ = 0;
-    const double r2 = params_.surrounding_radius_m * params_.surrounding_radius_m;
-    for (const auto& kf : keyframes_) {
-      if ((kf.T_world_body.translation() - T_guess.translation()).squaredNorm() > r2) continue;
-      append_transformed(kf.edges, kf.T_world_body, edge_buffer_);
-      append_transformed(kf.planar, kf.T_world_body, planar_buffer_);
-      ++keyframes_in_local_map_;
-    }
-    edge_map_->rebuild(edge_buffer_);
-    planar_map_->rebuild(planar_buffer_);
-  }
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-void KeyframeMap::insert_world(const Keyframe& kf) {
-  edge_buffer_.clear();
-  planar_buffer_.clear();
-  append_transformed(kf.edges, kf.T_world_body, edge_buffer_);
-  append_transformed(kf.planar, kf.T_world_body, planar_buffer_);
-  edge_local_->insert(edge_buffer_);
-  planar_local_->insert(planar_buffer_);
+  if (structure == map::MapStructure::kIkdTree)
+    maps_ = std::make_unique<IncrementalMaps>(std::move(edges), std::move(planar), map_params.local_map);
+  else
+    maps_ = std::make_unique<KeyframeRebuildMaps>(std::move(edges), std::move(planar), params,
+                                                  map_params.voxel_size_m);
 }
 
 bool KeyframeMap::add_if_keyframe(common::Timestamp stamp, const Eigen::Isometry3d& T,
-                                  const map::PointVector& edges, const map::PointVector& planar) {
+                                  const common::PointVector& edges, const common::PointVector& planar) {
   if (!selector_.is_keyframe(T)) return false;
   selector_.accept(T);
   keyframes_.push_back({stamp, T, edges, planar});
   if (static_cast<int>(keyframes_.size()) > params_.max_keyframes) keyframes_.pop_front();
-  if (structure_ == map::MapStructure::kIkdTree) {
-    if (!edge_local_->initialized()) {
-      edge_local_->update(T.translation().cast<float>());
-      planar_local_->update(T.translation().cast<float>());
-    }
-    insert_world(keyframes_.back());
-  }
+  maps_->add(keyframes_.back());
   return true;
-}
-
-std::size_t KeyframeMap::update_poses(
-    const std::vector<std::pair<common::Timestamp, Eigen::Isometry3d>>& poses) {
-  std::size_t matched = 0;
-  for (const auto& [stamp, T] : poses)
-    for (auto& kf : keyframes_)
-      if (kf.stamp == stamp) {
-        kf.T_world_body = T;
-        ++matched;
-      }
-  return matched;
 }
 
 }  // namespace emvlio::registration

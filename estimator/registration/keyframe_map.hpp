@@ -2,7 +2,7 @@
 // Keyframes and the local map that scan matching searches (two maps: edges and planar points).
 //
 // Keyframe selection (LIO-SAM saveFrame): a scan becomes a keyframe when it moved distance_m or
-// turned angle_rad from the last keyframe. Keyframe clouds are kept in the body frame with their
+// turned angle_rad from the last keyframe. Keyframe clouds are kept in the IMU frame with their
 // pose, at most max_keyframes of them (the oldest are dropped).
 //
 // map_structure kd_tree (LIO-SAM, methods A-C): before every scan the maps are rebuilt from the
@@ -28,8 +28,8 @@ class KeyframeSelector {
  public:
   explicit KeyframeSelector(KeyframeParams params = {}) : params_(params) {}
   // True for the first pose and whenever T moved or turned enough since the last accept().
-  bool is_keyframe(const Eigen::Isometry3d& T_world_body) const;
-  void accept(const Eigen::Isometry3d& T_world_body);
+  bool is_keyframe(const Eigen::Isometry3d& T_world_imu) const;
+  void accept(const Eigen::Isometry3d& T_world_imu);
   void reset() { has_last_ = false; }
 
  private:
@@ -40,9 +40,27 @@ class KeyframeSelector {
 
 struct Keyframe {
   common::Timestamp stamp = 0;
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-  map::PointVector edges;   // body frame
-  map::PointVector planar;  // body frame
+  Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();
+  common::PointVector edges;   // IMU frame
+  common::PointVector planar;  // IMU frame
+};
+
+// How the maps that scan matching searches follow the keyframes: one interface, two
+// structures (keyframe_map.cpp): rebuilt from nearby keyframes before every scan (kd_tree) or
+// fed each keyframe once and trimmed to a local cube (ikd_tree).
+class ScanMatchMaps {
+ public:
+  virtual ~ScanMatchMaps() = default;
+  // Before matching a scan at T_guess; returns the time taken [ms].
+  virtual double prepare(const Eigen::Isometry3d& T_guess, const std::deque<Keyframe>& keyframes) = 0;
+  // A new keyframe (already stored in `keyframes`).
+  virtual void add(const Keyframe& keyframe) = 0;
+  // Every map point in the world frame (map.pcd), thinned to the map's voxels.
+  virtual common::PointVector all_points(const std::deque<Keyframe>& keyframes) const = 0;
+  virtual const map::NearestNeighborMap& edge_map() const = 0;
+  virtual const map::NearestNeighborMap& planar_map() const = 0;
+  // Keyframes used by the last prepare() (kd_tree), 0 otherwise.
+  virtual std::size_t keyframes_in_local_map() const { return 0; }
 };
 
 class KeyframeMap {
@@ -60,38 +78,26 @@ class KeyframeMap {
 
   // Before matching a scan at T_guess. kd_tree: rebuilds both maps from the keyframes near
   // T_guess; ikd_tree: moves the local-map cubes. Returns the time taken [ms].
-  double prepare(const Eigen::Isometry3d& T_guess);
+  double prepare(const Eigen::Isometry3d& T_guess) { return maps_->prepare(T_guess, keyframes_); }
 
   // After matching: stores the scan as a keyframe when the selector says so (always for the
   // first); ikd_tree also inserts its points. Returns true when it became a keyframe.
-  bool add_if_keyframe(common::Timestamp stamp, const Eigen::Isometry3d& T_world_body,
-                       const map::PointVector& edges, const map::PointVector& planar);
+  bool add_if_keyframe(common::Timestamp stamp, const Eigen::Isometry3d& T_world_imu,
+                       const common::PointVector& edges, const common::PointVector& planar);
 
-  // New poses for stored keyframes from the smoother, by stamp (kd_tree uses them at the next
-  // prepare(); points already in an ikd map stay where they were inserted). Returns how many
-  // stamps matched.
-  std::size_t update_poses(const std::vector<std::pair<common::Timestamp, Eigen::Isometry3d>>& poses);
-
-  const map::NearestNeighborMap& edge_map() const { return *edge_map_; }
-  const map::NearestNeighborMap& planar_map() const { return *planar_map_; }
+  const map::NearestNeighborMap& edge_map() const { return maps_->edge_map(); }
+  const map::NearestNeighborMap& planar_map() const { return maps_->planar_map(); }
   const std::deque<Keyframe>& keyframes() const { return keyframes_; }
-  map::MapStructure structure() const { return structure_; }
+  // Every map point in the world frame, thinned to the map voxel (map.pcd).
+  common::PointVector all_points() const { return maps_->all_points(keyframes_); }
   // Keyframes used by the last kd_tree prepare().
-  std::size_t keyframes_in_local_map() const { return keyframes_in_local_map_; }
+  std::size_t keyframes_in_local_map() const { return maps_->keyframes_in_local_map(); }
 
  private:
-  void insert_world(const Keyframe& kf);
-
-  map::MapStructure structure_;
   KeyframeParams params_;
   KeyframeSelector selector_;
   std::deque<Keyframe> keyframes_;
-  std::unique_ptr<map::LocalMap> edge_local_, planar_local_;  // ikd_tree
-  map::NearestNeighborMap* edge_map_ = nullptr;
-  map::NearestNeighborMap* planar_map_ = nullptr;
-  std::unique_ptr<map::NearestNeighborMap> edge_owned_, planar_owned_;  // kd_tree
-  map::PointVector edge_buffer_, planar_buffer_;
-  std::size_t keyframes_in_local_map_ = 0;
+  std::unique_ptr<ScanMatchMaps> maps_;
 };
 
 }  // namespace emvlio::registration

@@ -1,5 +1,5 @@
 #pragma once
-// Point-to-plane and point-to-line residuals of a body-frame point p under the pose T (body
+// Point-to-plane and point-to-line residuals of a IMU-frame point p under the pose T (body
 // to world), with Jacobians for the right perturbation T exp(xi), xi = (rho, phi):
 //   T exp(xi) p ~= R (p + rho + phi x p) + t  =>  dq/drho = R, dq/dphi = -R [p]x.
 // Plane (unit normal n, offset d; n.q + d = 0 on the plane):  r = n.q + d   (1-vector)
@@ -25,7 +25,7 @@ struct Line {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
 };
 
-// dq/dxi at body point p for rotation R.
+// dq/dxi at IMU-frame point p for rotation R.
 inline Jacobian3x6 point_jacobian(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
   Jacobian3x6 J;
   J.leftCols<3>() = R;

@@ -14,7 +14,6 @@ using Clock = std::chrono::steady_clock;
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
-constexpr double kHugeVariance = 1e6;
 }  // namespace
 
 double ScanMatcher::huber(double r) const {
@@ -22,7 +21,7 @@ double ScanMatcher::huber(double r) const {
   return a <= params_.huber_delta_m ? 1.0 : params_.huber_delta_m / a;
 }
 
-void ScanMatcher::search(const map::PointVector& edges, const map::PointVector& planar,
+void ScanMatcher::search(const common::PointVector& edges, const common::PointVector& planar,
                          const map::NearestNeighborMap* edge_map,
                          const map::NearestNeighborMap* planar_map, const Eigen::Isometry3d& T,
                          ScanMatchResult& result) {
@@ -59,8 +58,8 @@ void ScanMatcher::search(const map::PointVector& edges, const map::PointVector& 
   result.nns_ms += ms_between(t0, Clock::now());
 }
 
-ScanMatcher::Normal ScanMatcher::linearize(const map::PointVector& edges,
-                                           const map::PointVector& planar,
+ScanMatcher::Normal ScanMatcher::linearize(const common::PointVector& edges,
+                                           const common::PointVector& planar,
                                            const Eigen::Isometry3d& T) const {
   Normal n;
   Jacobian3x6 J3;
@@ -85,7 +84,7 @@ ScanMatcher::Normal ScanMatcher::linearize(const map::PointVector& edges,
   return n;
 }
 
-ScanMatchResult ScanMatcher::match(const map::PointVector& edges, const map::PointVector& planar,
+ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const common::PointVector& planar,
                                    const map::NearestNeighborMap* edge_map,
                                    const map::NearestNeighborMap* planar_map,
                                    const Eigen::Isometry3d& initial_guess) {
@@ -130,20 +129,12 @@ ScanMatchResult ScanMatcher::match(const map::PointVector& edges, const map::Poi
     reuse = nns_skip_.enabled && d_rho < nns_skip_.alpha * params_.convergence_translation_m &&
             d_phi < nns_skip_.alpha * params_.convergence_rotation_rad;
   }
-  result.T_world_body = T;
+  result.T_world_imu = T;
   result.edge_correspondences = edge_matches_.size();
   result.planar_correspondences = plane_matches_.size();
   if (result.ok) {
     result.hessian = n.H;
-    const double dof = std::max(1.0, static_cast<double>(n.count) - 6.0);
-    const double sigma2 = n.weighted_sq / dof;
     result.rms_residual_m = std::sqrt(n.weighted_sq / std::max(1e-12, n.weight_sum));
-    Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig(n.H);
-    common::Vector6d inv = common::Vector6d::Constant(kHugeVariance);
-    for (int j = 0; j < 6; ++j)
-      if (eig.eigenvalues()(j) >= params_.degeneracy_eigenvalue)
-        inv(j) = sigma2 / eig.eigenvalues()(j);
-    result.covariance = eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
   }
   result.optimization_ms = ms_between(start, Clock::now());
   return result;

@@ -24,7 +24,7 @@
 namespace emvlio::registration {
 
 struct ScanMatchResult {
-  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();
   bool ok = false;          // enough correspondences at every iteration
   bool converged = false;   // stopped on the increment threshold
   bool degenerate = false;  // some eigen-direction was below degeneracy_eigenvalue
@@ -36,10 +36,8 @@ struct ScanMatchResult {
   double min_eigenvalue = 0.0;   // of J^T J at the first iteration
   double rms_residual_m = 0.0;   // weighted, at the last linearization
   // Gauss-Newton information J^T W J at the last linearization, in the tangent of the right
-  // perturbation T exp(xi), xi = (rho, phi); covariance = sigma^2 H^-1 with sigma^2 the
-  // weighted residual variance (degenerate directions get a huge variance).
+  // perturbation T exp(xi), xi = (rho, phi): which directions the scan constrains.
   common::Matrix6d hessian = common::Matrix6d::Zero();
-  common::Matrix6d covariance = common::Matrix6d::Identity();
   double nns_ms = 0.0;           // neighbour search and fits
   double optimization_ms = 0.0;  // the whole match, NNS included
 };
@@ -49,9 +47,9 @@ class ScanMatcher {
   explicit ScanMatcher(ScanMatchParams params = {}, NnsSkipParams nns_skip = {})
       : params_(params), nns_skip_(nns_skip) {}
 
-  // Aligns body-frame edge and planar points to the maps (either map may be null or empty,
+  // Aligns IMU-frame edge and planar points to the maps (either map may be null or empty,
   // either point set may be empty), starting at `initial_guess` (IMU propagation or VIO).
-  ScanMatchResult match(const map::PointVector& edges, const map::PointVector& planar,
+  ScanMatchResult match(const common::PointVector& edges, const common::PointVector& planar,
                         const map::NearestNeighborMap* edge_map,
                         const map::NearestNeighborMap* planar_map,
                         const Eigen::Isometry3d& initial_guess);
@@ -75,10 +73,10 @@ class ScanMatcher {
     std::size_t count = 0;
   };
 
-  void search(const map::PointVector& edges, const map::PointVector& planar,
+  void search(const common::PointVector& edges, const common::PointVector& planar,
               const map::NearestNeighborMap* edge_map, const map::NearestNeighborMap* planar_map,
               const Eigen::Isometry3d& T, ScanMatchResult& result);
-  Normal linearize(const map::PointVector& edges, const map::PointVector& planar,
+  Normal linearize(const common::PointVector& edges, const common::PointVector& planar,
                    const Eigen::Isometry3d& T) const;
   double huber(double r) const;
 

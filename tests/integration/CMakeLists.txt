@@ -1,11 +1,11 @@
 # End-to-end LIO runs on simulator scenarios (no cameras).
 emvlio_add_test(emvlio_lio_ci_tests
   SOURCES lio_ci_test.cpp
-  LIBS emvlio_lio_runner emvlio_sim
+  LIBS emvlio_runner emvlio_sim
   LABELS integration
   TIMEOUT 600)
 emvlio_add_test(emvlio_lio_slow_tests
   SOURCES lio_slow_test.cpp
-  LIBS emvlio_lio_runner emvlio_sim
+  LIBS emvlio_runner emvlio_sim
   LABELS slow
   TIMEOUT 3600)

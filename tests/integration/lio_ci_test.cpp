@@ -18,18 +18,18 @@ void expect_good_run(const LioScenarioRun& r, const std::string& name) {
               name.c_str(), static_cast<long long>(c.scans_processed), r.evaluation.ape.rmse,
               r.evaluation.ape.max, r.evaluation.rpe.rmse, static_cast<long long>(c.scans_degraded),
               r.run.real_time_factor);
-  auto mean = [&r](double (*f)(const odometry::ScanReport&)) {
-    return tools::mean_over_scans(r.run.reports, f, true);
+  auto mean = [&r](double (*f)(const runner::ScanRow&)) {
+    return runner::mean_over_scans(r.run.scans, f, true);
   };
   std::printf("  per matched scan: points %.0f -> %.0f after noise removal, %.0f edges, %.0f planar, "
               "%.1f iterations, %.1f NNS calls, %.0f kNN queries\n",
-              mean([](const odometry::ScanReport& s) { return double(s.points_projected); }),
-              mean([](const odometry::ScanReport& s) { return double(s.points_after_noise_removal); }),
-              mean([](const odometry::ScanReport& s) { return double(s.edge_points); }),
-              mean([](const odometry::ScanReport& s) { return double(s.planar_points); }),
-              mean([](const odometry::ScanReport& s) { return double(s.iterations); }),
-              mean([](const odometry::ScanReport& s) { return double(s.nns_calls); }),
-              mean([](const odometry::ScanReport& s) { return double(s.knn_queries); }));
+              mean([](const runner::ScanRow& s) { return double(s.points_before_noise_removal); }),
+              mean([](const runner::ScanRow& s) { return double(s.points_after_noise_removal); }),
+              mean([](const runner::ScanRow& s) { return double(s.edge_points); }),
+              mean([](const runner::ScanRow& s) { return double(s.planar_points); }),
+              mean([](const runner::ScanRow& s) { return double(s.iterations); }),
+              mean([](const runner::ScanRow& s) { return double(s.nns_calls); }),
+              mean([](const runner::ScanRow& s) { return double(s.knn_queries); }));
   for (const auto& [stage, t] : r.run.stages)
     std::printf("  %-20s median %7.2f ms  p95 %7.2f ms\n", stage.c_str(), t.median_ms, t.p95_ms);
   EXPECT_GT(c.scans_processed, 50);
@@ -61,7 +61,7 @@ TEST(LioCiDeterminism, SameInputGivesIdenticalTrajectory) {
   ASSERT_EQ(a.run.trajectory.size(), b.run.trajectory.size());
   for (std::size_t i = 0; i < a.run.trajectory.size(); ++i) {
     ASSERT_EQ(a.run.trajectory[i].stamp, b.run.trajectory[i].stamp);
-    ASSERT_TRUE(a.run.trajectory[i].T_world_body.matrix() == b.run.trajectory[i].T_world_body.matrix())
+    ASSERT_TRUE(a.run.trajectory[i].T_world_imu.matrix() == b.run.trajectory[i].T_world_imu.matrix())
         << "pose " << i << " differs";
   }
 }

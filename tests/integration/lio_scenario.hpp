@@ -5,36 +5,36 @@
 #include <string>
 #include <vector>
 
-#include "estimator/io/evaluation.hpp"
-#include "estimator/io/run_config.hpp"
+#include "estimator/eval/evaluation.hpp"
+#include "runner/run_config.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
-#include "tools/lio_runner.hpp"
+#include "runner/run_loop.hpp"
 
 namespace emvlio::testing {
 
 struct LioScenarioRun {
-  tools::LioRunResult run;
-  io::EvaluationResult evaluation;
+  runner::RunResult run;
+  eval::EvaluationResult evaluation;
 };
 
-inline io::RunConfig shipped_config(const std::vector<std::string>& sets = {}) {
+inline runner::RunConfig shipped_config(const std::vector<std::string>& sets = {}) {
   const std::string dir = std::string(EMVLIO_SOURCE_DIR) + "/config";
-  return io::load_run_config(dir + "/estimator.yaml", dir + "/rigs/sim_default.yaml", sets);
+  return runner::load_run_config(dir + "/estimator.yaml", dir + "/rigs/sim_default.yaml", sets);
 }
 
 inline LioScenarioRun run_lio_scenario(const std::string& name,
                                        const std::vector<std::string>& sets = {},
                                        const std::vector<io::ConfigOverride>& scenario_sets = {}) {
-  const io::RunConfig cfg = shipped_config(sets);
+  const runner::RunConfig cfg = shipped_config(sets);
   auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(name, scenario_sets),
                                                      cfg.rig);
   sim::SimOptions options;
   options.cameras = "none";
   auto source = sim::make_sim_source(sim, options);
   LioScenarioRun out;
-  out.run = tools::run_lio(*source, cfg.estimator, {});
-  out.evaluation = io::evaluate(sim->ground_truth(200.0), out.run.trajectory);
+  out.run = runner::run_estimator(*source, cfg.estimator, {});
+  out.evaluation = eval::evaluate(sim->ground_truth(200.0), out.run.trajectory);
   return out;
 }
 

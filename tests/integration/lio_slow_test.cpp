@@ -27,7 +27,7 @@ TEST(LioSlowDeterminism, QuadHardTwiceIsIdentical) {
   const LioScenarioRun b = run_lio_scenario("quad_hard");
   ASSERT_EQ(a.run.trajectory.size(), b.run.trajectory.size());
   for (std::size_t i = 0; i < a.run.trajectory.size(); ++i)
-    ASSERT_TRUE(a.run.trajectory[i].T_world_body.matrix() == b.run.trajectory[i].T_world_body.matrix());
+    ASSERT_TRUE(a.run.trajectory[i].T_world_imu.matrix() == b.run.trajectory[i].T_world_imu.matrix());
 }
 
 }  // namespace

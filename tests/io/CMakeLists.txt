@@ -10,15 +10,6 @@ emvlio_add_test(emvlio_io_point_cloud_tests
 emvlio_add_test(emvlio_io_sequence_tests
   SOURCES sequence_roundtrip_test.cpp
   LIBS emvlio_io)
-emvlio_add_test(emvlio_io_evaluation_tests
-  SOURCES evaluation_metrics_test.cpp evaluation_property_test.cpp
-  LIBS emvlio_io nlohmann_json::nlohmann_json)
-# emvlio eval on the real binary (hand cases through files, JSON, exit codes).
-emvlio_add_test(emvlio_io_evaluation_cli_tests
-  SOURCES evaluation_cli_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(emvlio_io_evaluation_cli_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
-add_dependencies(emvlio_io_evaluation_cli_tests emvlio)
 emvlio_add_test(emvlio_io_bag_tests
   SOURCES bag_reader_test.cpp
   LIBS emvlio_io opencv_imgcodecs opencv_core)

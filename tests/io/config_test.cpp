@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include "estimator/common/rig.hpp"
-#include "estimator/io/run_config.hpp"
 #include "estimator/odometry/estimator_params.hpp"
 
 namespace emvlio::io {
@@ -146,19 +145,6 @@ TEST(Config, EffectiveConfigRoundTripsExactly) {
   EXPECT_EQ(params_to_yaml(again), yaml);
   EXPECT_TRUE(again.cameras[2].T_imu_cam.isApprox(rig.cameras[2].T_imu_cam, 1e-15));
   EXPECT_EQ(again.lidar.vertical_fov_min_rad, rig.lidar.vertical_fov_min_rad);
-}
-
-TEST(Config, RunConfigRoutesRigOverridesAndWritesBothFiles) {
-  const auto cfg = load_run_config(kConfigDir + "/estimator.yaml", kConfigDir + "/rigs/sim_default.yaml",
-                                   {"rig.lidar.max_range_m=40", "lio.nns_skip.enabled=false"});
-  EXPECT_DOUBLE_EQ(cfg.rig.lidar.max_range_m, 40.0);
-  EXPECT_FALSE(cfg.estimator.lio.nns_skip.enabled);
-  const std::string dir = std::string(EMVLIO_TEST_OUTPUT_DIR) + "/effective_config";
-  write_effective_config(cfg, dir);
-  const auto back = load_run_config(dir + "/config.yaml", dir + "/rig.yaml", {});
-  EXPECT_DOUBLE_EQ(back.rig.lidar.max_range_m, 40.0);
-  EXPECT_FALSE(back.estimator.lio.nns_skip.enabled);
-  EXPECT_EQ(params_to_yaml(back.rig), params_to_yaml(cfg.rig));
 }
 
 TEST(Config, MissingFileAndBadSyntax) {

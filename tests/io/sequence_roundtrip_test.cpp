@@ -57,8 +57,8 @@ TEST(SequenceRoundTrip, FolderRecordsRigAndGroundTruth) {
   for (int i = 0; i < 3; ++i) {
     common::StampedPose p;
     p.stamp = 1'000'000'000LL * i + 1;
-    p.T_world_body = Eigen::Isometry3d::Identity();
-    p.T_world_body.translation() = Eigen::Vector3d(i, 2.0 * i, 0.5);
+    p.T_world_imu = Eigen::Isometry3d::Identity();
+    p.T_world_imu.translation() = Eigen::Vector3d(i, 2.0 * i, 0.5);
     gt.push_back(p);
   }
   {
@@ -74,7 +74,7 @@ TEST(SequenceRoundTrip, FolderRecordsRigAndGroundTruth) {
   const auto back = read_tum(gt_path);
   ASSERT_EQ(back.size(), 3u);
   EXPECT_EQ(back[2].stamp, gt[2].stamp);
-  EXPECT_EQ(back[2].T_world_body.translation(), gt[2].T_world_body.translation());
+  EXPECT_EQ(back[2].T_world_imu.translation(), gt[2].T_world_imu.translation());
   EXPECT_EQ(groundtruth_path(scratch_dir("none")), "");
 }
 
@@ -85,7 +85,7 @@ TEST(SequenceRoundTrip, BagGroundTruthSitsNextToTheBag) {
     auto w = create_bag_writer(bag, rig);
     common::StampedPose p;
     p.stamp = 5;
-    p.T_world_body = Eigen::Isometry3d::Identity();
+    p.T_world_imu = Eigen::Isometry3d::Identity();
     w->write_groundtruth({p});
     w->close();
   }

@@ -22,7 +22,7 @@ Trajectory random_trajectory(int n, unsigned seed) {
     StampedPose p;
     stamp += 100'000'000 + static_cast<common::Timestamp>(i) * 7;
     p.stamp = stamp;
-    p.T_world_body = common::se3_exp(
+    p.T_world_imu = common::se3_exp(
         (common::Vector6d() << u(rng), u(rng), u(rng), u(rng) / 3, u(rng) / 3, u(rng) / 3)
             .finished());
     t.push_back(p);
@@ -36,7 +36,7 @@ void expect_same(const Trajectory& a, const Trajectory& b, double tol, bool stam
     if (stamps) {
       EXPECT_EQ(a[i].stamp, b[i].stamp) << i;
     }
-    EXPECT_LT((a[i].T_world_body.matrix() - b[i].T_world_body.matrix()).cwiseAbs().maxCoeff(), tol)
+    EXPECT_LT((a[i].T_world_imu.matrix() - b[i].T_world_imu.matrix()).cwiseAbs().maxCoeff(), tol)
         << i;
   }
 }
@@ -99,11 +99,11 @@ TEST(TrajectoryIo, TumParsesCommentsTabsAndNormalizesQuaternions) {
   const Trajectory t = parse_tum(in, "mem");
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[0].stamp, 1'500'000'000);
-  EXPECT_TRUE(t[0].T_world_body.linear().isIdentity(1e-15));
-  EXPECT_EQ(t[0].T_world_body.translation(), Eigen::Vector3d(1, 2, 3));
+  EXPECT_TRUE(t[0].T_world_imu.linear().isIdentity(1e-15));
+  EXPECT_EQ(t[0].T_world_imu.translation(), Eigen::Vector3d(1, 2, 3));
   // (0, 0, 1, 1)/sqrt(2): 90 degrees about z
-  EXPECT_NEAR(common::rotation_angle(t[1].T_world_body.linear()), M_PI / 2, 1e-15);
-  EXPECT_NEAR(t[1].T_world_body.linear()(1, 0), 1.0, 1e-15);
+  EXPECT_NEAR(common::rotation_angle(t[1].T_world_imu.linear()), M_PI / 2, 1e-15);
+  EXPECT_NEAR(t[1].T_world_imu.linear()(1, 0), 1.0, 1e-15);
 }
 
 TEST(TrajectoryIo, TumErrorsNameTheLine) {
@@ -153,8 +153,8 @@ TEST(TrajectoryIo, KittiReadsSevenDigitRotations) {
       "0.000000e+00 0.000000e+00 1.000000e+00 5.000000e-02\n");
   const Trajectory t = parse_kitti(in, "00.txt");
   ASSERT_EQ(t.size(), 1u);
-  EXPECT_NEAR(common::rotation_angle(t[0].T_world_body.linear()), 10.0 * M_PI / 180.0, 1e-6);
-  EXPECT_EQ(t[0].T_world_body.translation(), Eigen::Vector3d(12.34568, -0.3, 0.05));
+  EXPECT_NEAR(common::rotation_angle(t[0].T_world_imu.linear()), 10.0 * M_PI / 180.0, 1e-6);
+  EXPECT_EQ(t[0].T_world_imu.translation(), Eigen::Vector3d(12.34568, -0.3, 0.05));
 }
 
 TEST(TrajectoryIo, KittiErrors) {
@@ -184,8 +184,8 @@ TEST(TrajectoryIo, NewerCollegeCsv) {
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[0].stamp, 1'625'138'320'012'345'678);
   EXPECT_EQ(t[1].stamp, 1'625'138'320'112'345'678);
-  EXPECT_EQ(t[0].T_world_body.translation(), Eigen::Vector3d(1.5, -2.0, 0.25));
-  EXPECT_NEAR(t[1].T_world_body.linear()(1, 0), 1.0, 1e-15);
+  EXPECT_EQ(t[0].T_world_imu.translation(), Eigen::Vector3d(1.5, -2.0, 0.25));
+  EXPECT_NEAR(t[1].T_world_imu.linear()(1, 0), 1.0, 1e-15);
 
   std::istringstream bad_nsec("# h\n1,2000000000,0,0,0,0,0,0,1\n");
   auto e = expect_format_error([&] { parse_newer_college_csv(bad_nsec, "gt.csv"); });
@@ -207,15 +207,15 @@ TEST(TrajectoryIo, FrameOffsetsComposeAsDocumented) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     // A point p given in the IMU frame is T_imu_gt^-1 p in the gt frame: both routes agree.
     const Eigen::Vector3d p(0.3, -0.2, 1.0);
-    const Eigen::Vector3d via_gt = t[i].T_world_body * (T_imu_gt.inverse() * p);
-    EXPECT_LT((imu[i].T_world_body * p - via_gt).norm(), 1e-12);
+    const Eigen::Vector3d via_gt = t[i].T_world_imu * (T_imu_gt.inverse() * p);
+    EXPECT_LT((imu[i].T_world_imu * p - via_gt).norm(), 1e-12);
     EXPECT_EQ(imu[i].stamp, t[i].stamp);
   }
   expect_same(change_body_frame(imu, T_imu_gt), t, 1e-12);
   const Eigen::Isometry3d W =
       common::make_isometry(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 2, 3));
   const Trajectory moved = change_world_frame(W, t);
-  EXPECT_LT((moved[3].T_world_body.translation() - t[3].T_world_body.translation() -
+  EXPECT_LT((moved[3].T_world_imu.translation() - t[3].T_world_imu.translation() -
              Eigen::Vector3d(1, 2, 3))
                 .norm(),
             1e-12);

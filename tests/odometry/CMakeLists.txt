@@ -1,3 +1,4 @@
 emvlio_add_test(emvlio_odometry_tests
-  SOURCES stage_stats_test.cpp odometry_health_test.cpp
-  LIBS emvlio_odometry emvlio_io emvlio_sim)
+  SOURCES stage_stats_test.cpp health_monitor_test.cpp run_record_test.cpp
+    measurement_sync_test.cpp odometry_health_test.cpp
+  LIBS emvlio_odometry emvlio_runner emvlio_sim)

@@ -16,22 +16,22 @@ class GridMap : public map::NearestNeighborMap {
  public:
   explicit GridMap(float cell = 1.0f) : cell_(cell) {}
 
-  void insert(const map::PointVector& points) override {
+  void insert(const common::PointVector& points) override {
     for (const auto& p : points) {
       cells_[key(cell_of(p))].push_back(p);
       ++size_;
     }
   }
-  void rebuild(const map::PointVector& points) override {
+  void rebuild(const common::PointVector& points) override {
     cells_.clear();
     size_ = 0;
     insert(points);
   }
-  void remove_box(const map::Point& min, const map::Point& max) override {
+  void remove_box(const common::Point& min, const common::Point& max) override {
     for (auto& [k, pts] : cells_) {
       const auto before = pts.size();
       pts.erase(std::remove_if(pts.begin(), pts.end(),
-                               [&](const map::Point& p) {
+                               [&](const common::Point& p) {
                                  return (p.array() >= min.array()).all() &&
                                         (p.array() <= max.array()).all();
                                }),
@@ -39,7 +39,7 @@ class GridMap : public map::NearestNeighborMap {
       size_ -= before - pts.size();
     }
   }
-  void knn(const map::Point& q, int k, float max_distance,
+  void knn(const common::Point& q, int k, float max_distance,
            std::vector<map::Neighbor>& out) const override {
     out.clear();
     const Eigen::Vector3i c = cell_of(q);
@@ -66,15 +66,15 @@ class GridMap : public map::NearestNeighborMap {
     out.resize(n);
   }
   std::size_t size() const override { return size_; }
-  std::size_t memory_bytes() const override { return size_ * sizeof(map::Point); }
-  map::PointVector points() const override {
-    map::PointVector all;
+  std::size_t memory_bytes() const override { return size_ * sizeof(common::Point); }
+  common::PointVector points() const override {
+    common::PointVector all;
     for (const auto& [k, pts] : cells_) all.insert(all.end(), pts.begin(), pts.end());
     return all;
   }
 
  private:
-  Eigen::Vector3i cell_of(const map::Point& p) const {
+  Eigen::Vector3i cell_of(const common::Point& p) const {
     return (p / cell_).array().floor().cast<int>();
   }
   static std::int64_t key(const Eigen::Vector3i& c) {
@@ -83,7 +83,7 @@ class GridMap : public map::NearestNeighborMap {
            static_cast<std::int64_t>(c.z() + (1 << 20));
   }
   float cell_;
-  std::unordered_map<std::int64_t, map::PointVector> cells_;
+  std::unordered_map<std::int64_t, common::PointVector> cells_;
   std::size_t size_ = 0;
 };
 

@@ -28,7 +28,7 @@ TEST(KeyframeSelector, DistanceAndAngleThresholds) {
   EXPECT_TRUE(s.is_keyframe(pose(0.0, 0.21)));
 }
 
-map::PointVector marker(float z) { return {map::Point(0, 0, z), map::Point(0.5f, 0, z)}; }
+common::PointVector marker(float z) { return {common::Point(0, 0, z), common::Point(0.5f, 0, z)}; }
 
 TEST(KeyframeMap, KdTreeRebuildsFromKeyframesWithinTheRadius) {
   KeyframeParams kp;
@@ -45,16 +45,12 @@ TEST(KeyframeMap, KdTreeRebuildsFromKeyframesWithinTheRadius) {
   EXPECT_EQ(km.edge_map().size(), 6u);
   // Points went to the world frame with their keyframe's pose.
   std::vector<map::Neighbor> nn;
-  km.planar_map().knn(map::Point(6.f, 0.f, 2.f), 1, 0.1f, nn);
+  km.planar_map().knn(common::Point(6.f, 0.f, 2.f), 1, 0.1f, nn);
   ASSERT_EQ(nn.size(), 1u);
   EXPECT_EQ(nn[0].squared_distance, 0.f);
-  // The smoother moves keyframe 3 (x = 6) up by 1 m: the next rebuild uses the new pose.
-  Eigen::Isometry3d moved = pose(6.0, 0);
-  moved.translation().z() = 1.0;
-  EXPECT_EQ(km.update_poses({{3, moved}}), 1u);
-  km.prepare(pose(4.0, 0));
-  km.planar_map().knn(map::Point(6.f, 0.f, 3.f), 1, 0.1f, nn);
-  ASSERT_EQ(nn.size(), 1u);
+  // map.pcd: every stored keyframe (2..9), one point per map voxel (the two marker points of
+  // a keyframe are 0.5 m apart: one voxel of 0.4 m each).
+  EXPECT_EQ(km.all_points().size(), 8u * 4u);
 }
 
 TEST(KeyframeMap, IkdTreeInsertsEachKeyframeOnce) {
@@ -71,8 +67,8 @@ TEST(KeyframeMap, IkdTreeInsertsEachKeyframeOnce) {
 
 // A room (floor, four walls, a pillar) sampled on surfaces; the "scan" is the room seen from
 // the body pose, so matching against the keyframe map should track a drive through it.
-map::PointVector room(float step) {
-  map::PointVector pts;
+common::PointVector room(float step) {
+  common::PointVector pts;
   for (float a = -15; a <= 15; a += step)
     for (float b = -8; b <= 8; b += step) pts.emplace_back(a, b, 0.f);
   for (float a = -15; a <= 15; a += step)
@@ -92,7 +88,7 @@ double drive(map::MapStructure structure) {
   mp.voxel_size_m = 0.2;  // finer than the 0.5 m surface sampling, so 5-NN planes exist
   KeyframeMap km(structure, mp, KeyframeParams{});
   ScanMatcher matcher;
-  const map::PointVector world = room(0.5f);
+  const common::PointVector world = room(0.5f);
   std::mt19937 rng(3);
   std::normal_distribution<float> noise(0.f, 0.01f);
   Eigen::Isometry3d estimate = Eigen::Isometry3d::Identity();
@@ -102,9 +98,9 @@ double drive(map::MapStructure structure) {
     // Truth: 0.25 m per scan along x with a slow yaw; the guess is the last estimate.
     const Eigen::Isometry3d truth = common::make_isometry(
         common::so3_exp(Eigen::Vector3d(0, 0, 0.01 * k)), Eigen::Vector3d(-5 + 0.25 * k, 0, 1));
-    map::PointVector scan;
+    common::PointVector scan;
     const Eigen::Isometry3f inv = truth.inverse().cast<float>();
-    for (const auto& p : world) scan.push_back(inv * (p + map::Point(noise(rng), noise(rng), noise(rng))));
+    for (const auto& p : world) scan.push_back(inv * (p + common::Point(noise(rng), noise(rng), noise(rng))));
     if (k == 0) {
       km.add_if_keyframe(k, truth, {}, scan);
       continue;
@@ -112,7 +108,7 @@ double drive(map::MapStructure structure) {
     km.prepare(estimate);
     const auto r = matcher.match({}, scan, nullptr, &km.planar_map(), estimate);
     EXPECT_TRUE(r.ok);
-    estimate = r.T_world_body;
+    estimate = r.T_world_imu;
     worst = std::max(worst, (estimate.translation() - truth.translation()).norm());
     km.add_if_keyframe(k, estimate, {}, scan);
   }

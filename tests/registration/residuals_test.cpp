@@ -91,13 +91,13 @@ TEST(FeatureFit, PlaneAndLineValidity) {
 TEST(GridMap, KnnMatchesBruteForce) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-5.f, 5.f);
-  map::PointVector pts(2000);
-  for (auto& p : pts) p = map::Point(u(rng), u(rng), u(rng));
+  common::PointVector pts(2000);
+  for (auto& p : pts) p = common::Point(u(rng), u(rng), u(rng));
   testing::GridMap grid(0.7f);
   grid.insert(pts);
   std::vector<map::Neighbor> out;
   for (int q = 0; q < 100; ++q) {
-    const map::Point query(u(rng), u(rng), u(rng));
+    const common::Point query(u(rng), u(rng), u(rng));
     grid.knn(query, 5, 1.5f, out);
     std::vector<float> brute;
     for (const auto& p : pts)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "tests/registration/grid_map.hpp"
@@ -12,8 +13,8 @@ namespace {
 
 // Surfaces of a room with a pillar and a ramp, sampled every `step` metres: enough structure
 // to constrain all six degrees of freedom.
-map::PointVector room(float step) {
-  map::PointVector pts;
+common::PointVector room(float step) {
+  common::PointVector pts;
   for (float a = -10; a <= 10; a += step)
     for (float b = -8; b <= 8; b += step) pts.emplace_back(a, b, 0.f);  // floor
   for (float a = -10; a <= 10; a += step)
@@ -38,8 +39,8 @@ map::PointVector room(float step) {
   return pts;
 }
 
-map::PointVector room_edges(float step) {
-  map::PointVector pts;
+common::PointVector room_edges(float step) {
+  common::PointVector pts;
   for (float z = 0; z <= 3; z += step)
     for (auto [x, y] : {std::pair{2.f, 1.f}, {3.f, 1.f}, {2.f, 2.f}, {3.f, 2.f}, {-10.f, -8.f},
                         {10.f, -8.f}, {-10.f, 8.f}, {10.f, 8.f}})
@@ -56,12 +57,12 @@ Eigen::Isometry3d perturb(const Eigen::Isometry3d& T, std::mt19937& rng, double 
 }
 
 // The scan: map points seen from body pose T_true, in the body frame, with noise.
-map::PointVector body_points(const map::PointVector& world, const Eigen::Isometry3d& T_true,
+common::PointVector body_points(const common::PointVector& world, const Eigen::Isometry3d& T_true,
                              std::mt19937& rng, double noise) {
   std::normal_distribution<float> n(0.f, static_cast<float>(noise));
-  map::PointVector out;
+  common::PointVector out;
   const Eigen::Isometry3f inv = T_true.inverse().cast<float>();
-  for (const auto& p : world) out.push_back(inv * (p + map::Point(n(rng), n(rng), n(rng))));
+  for (const auto& p : world) out.push_back(inv * (p + common::Point(n(rng), n(rng), n(rng))));
   return out;
 }
 
@@ -74,7 +75,7 @@ double rotation_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 
 struct Fixture {
   testing::GridMap planar_map{1.0f}, edge_map{1.0f};
-  map::PointVector scan_planar, scan_edges;
+  common::PointVector scan_planar, scan_edges;
   Eigen::Isometry3d T_true = common::make_isometry(common::so3_exp(Eigen::Vector3d(0.02, -0.03, 0.4)),
                                                    Eigen::Vector3d(1.0, -0.5, 1.2));
   Fixture() {
@@ -96,14 +97,13 @@ TEST(ScanMatcher, RecoversThePoseFromPerturbedStarts) {
     EXPECT_TRUE(r.ok);
     EXPECT_TRUE(r.converged) << "trial " << trial << " iterations " << r.iterations;
     EXPECT_FALSE(r.degenerate);
-    EXPECT_LT(translation_error(r.T_world_body, f.T_true), 0.01) << "trial " << trial;
-    EXPECT_LT(rotation_error(r.T_world_body, f.T_true), 0.1 * M_PI / 180) << "trial " << trial;
+    EXPECT_LT(translation_error(r.T_world_imu, f.T_true), 0.01) << "trial " << trial;
+    EXPECT_LT(rotation_error(r.T_world_imu, f.T_true), 0.1 * M_PI / 180) << "trial " << trial;
     EXPECT_GT(r.edge_correspondences, 10u);
     EXPECT_GT(r.planar_correspondences, 500u);
-    // Covariance is symmetric positive definite and small.
-    EXPECT_LT((r.covariance - r.covariance.transpose()).norm(), 1e-12);
-    EXPECT_GT(r.covariance.ldlt().vectorD().minCoeff(), 0.0);
-    EXPECT_LT(r.covariance.diagonal().maxCoeff(), 1e-3);
+    // The information J^T W J is symmetric and well conditioned in all six directions.
+    EXPECT_LT((r.hessian - r.hessian.transpose()).norm(), 1e-9 * r.hessian.norm());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<common::Matrix6d>(r.hessian).eigenvalues().minCoeff(), 100.0);
   }
 }
 
@@ -124,22 +124,22 @@ TEST(ScanMatcher, NnsSkipSavesSearchesAndKeepsTheAnswer) {
     EXPECT_EQ(b.nns_calls, b.iterations);
     EXPECT_LE(a.nns_calls, a.iterations);
     skipped += a.iterations - a.nns_calls;
-    EXPECT_LT(translation_error(a.T_world_body, b.T_world_body), 2e-3);
-    EXPECT_LT(rotation_error(a.T_world_body, b.T_world_body), 0.02 * M_PI / 180);
-    EXPECT_LT(translation_error(a.T_world_body, f.T_true), 0.01);
+    EXPECT_LT(translation_error(a.T_world_imu, b.T_world_imu), 2e-3);
+    EXPECT_LT(rotation_error(a.T_world_imu, b.T_world_imu), 0.02 * M_PI / 180);
+    EXPECT_LT(translation_error(a.T_world_imu, f.T_true), 0.01);
   }
   EXPECT_GT(skipped, 0);
 }
 
 TEST(ScanMatcher, FlatGroundIsDegenerateAndKeepsTheGuessInFreeDirections) {
   testing::GridMap ground(1.0f);
-  map::PointVector g;
+  common::PointVector g;
   for (float a = -10; a <= 10; a += 0.1f)
     for (float b = -10; b <= 10; b += 0.1f) g.emplace_back(a, b, 0.f);
   ground.insert(g);
   std::mt19937 rng(1);
   const Eigen::Isometry3d T_true = Eigen::Isometry3d::Identity();
-  map::PointVector sub;
+  common::PointVector sub;
   for (float a = -8; a <= 8; a += 0.5f)
     for (float b = -8; b <= 8; b += 0.5f) sub.emplace_back(a, b, 0.f);
   const auto scan = body_points(sub, T_true, rng, 0.0);
@@ -148,20 +148,21 @@ TEST(ScanMatcher, FlatGroundIsDegenerateAndKeepsTheGuessInFreeDirections) {
   ScanMatcher matcher;
   const auto r = matcher.match({}, scan, nullptr, &ground, guess);
   EXPECT_TRUE(r.degenerate);
-  EXPECT_NEAR(r.T_world_body.translation().z(), 0.0, 1e-3);
-  EXPECT_NEAR(r.T_world_body.translation().x(), 0.3, 1e-6);
-  EXPECT_NEAR(r.T_world_body.translation().y(), -0.2, 1e-6);
-  EXPECT_GT(r.covariance(0, 0), 1e3);  // x unobservable
+  EXPECT_NEAR(r.T_world_imu.translation().z(), 0.0, 1e-3);
+  EXPECT_NEAR(r.T_world_imu.translation().x(), 0.3, 1e-6);
+  EXPECT_NEAR(r.T_world_imu.translation().y(), -0.2, 1e-6);
+  // x, y and yaw are unobservable on a plane: the information has (almost) nothing along x.
+  EXPECT_LT(r.hessian(0, 0), 1e-6 * r.hessian(2, 2));
 }
 
 TEST(ScanMatcher, TooFewCorrespondencesIsNotOk) {
   testing::GridMap empty(1.0f);
-  map::PointVector scan = {map::Point(1, 2, 3)};
+  common::PointVector scan = {common::Point(1, 2, 3)};
   ScanMatcher matcher;
   const auto r = matcher.match({}, scan, nullptr, &empty, Eigen::Isometry3d::Identity());
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.converged);
-  EXPECT_TRUE(r.T_world_body.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_TRUE(r.T_world_imu.isApprox(Eigen::Isometry3d::Identity()));
 }
 
 }  // namespace

@@ -17,12 +17,12 @@ namespace {
 
 const std::string kDir = std::string(EMVLIO_SHARED_DATA_DIR) + "/scan_pair";
 
-map::PointVector load(const std::string& path, float leaf) {
+common::PointVector load(const std::string& path, float leaf) {
   const auto cloud = io::read_point_cloud(path);
-  map::PointVector pts;
+  common::PointVector pts;
   pts.reserve(cloud.points.size());
   for (const auto& p : cloud.points) pts.emplace_back(p.x, p.y, p.z);
-  map::PointVector out;
+  common::PointVector out;
   lidar::VoxelFilter().apply(pts, leaf, out);
   return out;
 }
@@ -45,7 +45,7 @@ TEST(ScanPair, RecoversTheReferenceFromPerturbedStarts) {
   // planes are tiny and noisy, and some starts settled 1.2 deg off in roll.
   testing::GridMap target(1.0f);
   target.insert(load(kDir + "/target.ply", 0.3f));
-  const map::PointVector source = load(kDir + "/source.ply", 0.3f);
+  const common::PointVector source = load(kDir + "/source.ply", 0.3f);
   ASSERT_GT(source.size(), 1000u);
 
   std::mt19937 rng(2026);
@@ -61,8 +61,8 @@ TEST(ScanPair, RecoversTheReferenceFromPerturbedStarts) {
     guess.translation() += d.head<3>();
     guess.linear() = common::so3_exp(d.tail<3>()) * T_ref.linear();
     const auto r = matcher.match({}, source, nullptr, &target, guess);
-    const double et = (r.T_world_body.translation() - T_ref.translation()).norm();
-    const double er = common::rotation_angle(r.T_world_body.linear().transpose() * T_ref.linear());
+    const double et = (r.T_world_imu.translation() - T_ref.translation()).norm();
+    const double er = common::rotation_angle(r.T_world_imu.linear().transpose() * T_ref.linear());
     EXPECT_TRUE(r.ok);
     EXPECT_LT(et, 0.05) << "trial " << trial << " iterations " << r.iterations;
     EXPECT_LT(er, 0.5 * M_PI / 180) << "trial " << trial;

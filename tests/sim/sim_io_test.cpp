@@ -94,7 +94,7 @@ TEST(SimOutput, FolderAndBagReadBackIdentical) {
     ASSERT_EQ(gt.size(), truth.size());
     for (std::size_t i = 0; i < gt.size(); i += 37) {
       EXPECT_EQ(gt[i].stamp, truth[i].stamp);
-      EXPECT_LT((gt[i].T_world_body.translation() - truth[i].T_world_body.translation()).norm(), 1e-9);
+      EXPECT_LT((gt[i].T_world_imu.translation() - truth[i].T_world_imu.translation()).norm(), 1e-9);
     }
   }
 }

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "estimator/common/lie.hpp"
-#include "estimator/io/evaluation.hpp"
+#include "estimator/eval/evaluation.hpp"
 #include "tools/bench/bench_suites.hpp"
 
 namespace emvlio::tools {
@@ -20,11 +20,11 @@ constexpr common::Timestamp kT0 = 1'625'138'320'000'000'000;
 constexpr double kSeconds = 190.0;
 
 // A smooth walk sampled at rate_hz with +-3 ms stamp jitter and small pose noise.
-io::Trajectory make_trajectory(double rate_hz, unsigned seed) {
+common::Trajectory make_trajectory(double rate_hz, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> jitter(-3, 3);
   std::normal_distribution<double> noise(0.0, 0.01);
-  io::Trajectory t;
+  common::Trajectory t;
   const int n = static_cast<int>(kSeconds * rate_hz);
   for (int i = 0; i < n; ++i) {
     const double s = i / rate_hz;
@@ -34,23 +34,23 @@ io::Trajectory make_trajectory(double rate_hz, unsigned seed) {
                               0.5 * std::sin(0.1 * s));
     common::Vector6d xi;
     xi << pos.x() + noise(rng), pos.y() + noise(rng), pos.z() + noise(rng), 0.0, 0.0, 0.05 * s;
-    p.T_world_body = common::se3_exp(xi);
-    p.T_world_body.translation() = xi.head<3>();
+    p.T_world_imu = common::se3_exp(xi);
+    p.T_world_imu.translation() = xi.head<3>();
     t.push_back(p);
   }
   return t;
 }
 
-std::vector<double> seconds(const io::Trajectory& t) {
+std::vector<double> seconds(const common::Trajectory& t) {
   std::vector<double> s;
-  for (const auto& p : t) s.push_back(io::evo_seconds(p.stamp));
+  for (const auto& p : t) s.push_back(eval::evo_seconds(p.stamp));
   return s;
 }
 
 // evo's matching_time_indices as written there: a full scan per stamp.
-io::IndexPairs argmin_scan(const std::vector<double>& s1, const std::vector<double>& s2,
+eval::IndexPairs argmin_scan(const std::vector<double>& s1, const std::vector<double>& s2,
                            double max_diff) {
-  io::IndexPairs out;
+  eval::IndexPairs out;
   for (std::size_t i = 0; i < s1.size(); ++i) {
     std::size_t best = 0;
     for (std::size_t k = 1; k < s2.size(); ++k)
@@ -60,14 +60,14 @@ io::IndexPairs argmin_scan(const std::vector<double>& s1, const std::vector<doub
   return out;
 }
 
-const io::Trajectory& groundtruth() {
-  static const io::Trajectory t = make_trajectory(10.0, 1);
+const common::Trajectory& groundtruth() {
+  static const common::Trajectory t = make_trajectory(10.0, 1);
   return t;
 }
 
-const io::Trajectory& estimate(int rate_hz) {
-  static const io::Trajectory t10 = make_trajectory(10.0, 2);
-  static const io::Trajectory t100 = make_trajectory(100.0, 3);
+const common::Trajectory& estimate(int rate_hz) {
+  static const common::Trajectory t10 = make_trajectory(10.0, 2);
+  static const common::Trajectory t100 = make_trajectory(100.0, 3);
   return rate_hz == 10 ? t10 : t100;
 }
 
@@ -78,7 +78,7 @@ void BM_AssociateBinarySearch(benchmark::State& state) {
   const bool est_longer = est.size() > gt.size();
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        io::matching_time_indices(est_longer ? gt : est, est_longer ? est : gt, 0.01, 0.0));
+        eval::matching_time_indices(est_longer ? gt : est, est_longer ? est : gt, 0.01, 0.0));
 }
 
 void BM_AssociateArgminScan(benchmark::State& state) {
@@ -86,19 +86,19 @@ void BM_AssociateArgminScan(benchmark::State& state) {
   const auto est = seconds(estimate(static_cast<int>(state.range(0))));
   const bool est_longer = est.size() > gt.size();
   if (argmin_scan(est_longer ? gt : est, est_longer ? est : gt, 0.01) !=
-      io::matching_time_indices(est_longer ? gt : est, est_longer ? est : gt, 0.01, 0.0))
+      eval::matching_time_indices(est_longer ? gt : est, est_longer ? est : gt, 0.01, 0.0))
     state.SkipWithError("binary search and argmin scan disagree");
   for (auto _ : state)
     benchmark::DoNotOptimize(argmin_scan(est_longer ? gt : est, est_longer ? est : gt, 0.01));
 }
 
 void BM_Evaluate(benchmark::State& state) {
-  io::EvaluationParams p;
-  p.alignment = state.range(1) ? io::Alignment::kSim3 : io::Alignment::kSe3;
-  p.rpe_delta_unit = state.range(1) ? io::DeltaUnit::kMeters : io::DeltaUnit::kFrames;
+  eval::EvaluationParams p;
+  p.alignment = state.range(1) ? eval::Alignment::kSim3 : eval::Alignment::kSe3;
+  p.rpe_delta_unit = state.range(1) ? eval::DeltaUnit::kMeters : eval::DeltaUnit::kFrames;
   p.rpe_delta = state.range(1) ? 10.0 : 1.0;
-  const io::Trajectory& est = estimate(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(io::evaluate(groundtruth(), est, p));
+  const common::Trajectory& est = estimate(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(eval::evaluate(groundtruth(), est, p));
 }
 
 BENCHMARK(BM_AssociateBinarySearch)

@@ -117,7 +117,7 @@ void stage_features(benchmark::State& state, bool noise_removal) {
 }
 
 struct ScanPair {
-  map::PointVector source, target;
+  common::PointVector source, target;
   Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
 };
 
@@ -126,8 +126,8 @@ const ScanPair* scan_pair() {
     ScanPair p;
     const std::string dir = kData + "/scan_pair";
     if (!exists(dir + "/source.ply")) return p;
-    auto load = [](const std::string& path, map::PointVector& out) {
-      map::PointVector raw;
+    auto load = [](const std::string& path, common::PointVector& out) {
+      common::PointVector raw;
       for (const auto& q : io::read_point_cloud(path).points) raw.emplace_back(q.x, q.y, q.z);
       lidar::VoxelFilter().apply(raw, 0.3f, out);
     };
@@ -164,7 +164,7 @@ void scan_match(benchmark::State& state, map::MapStructure structure, bool nns_s
   state.counters["nns_ms"] = nns_ms / static_cast<double>(state.iterations());
   state.counters["iterations"] = r.iterations;
   state.counters["nns_calls"] = r.nns_calls;
-  state.counters["error_cm"] = 100 * (r.T_world_body.translation() - pair->T_target_source.translation()).norm();
+  state.counters["error_cm"] = 100 * (r.T_world_imu.translation() - pair->T_target_source.translation()).norm();
 }
 
 BENCHMARK(stage_deskew)->Name("lidar/stage/deskew")->Unit(benchmark::kMillisecond);

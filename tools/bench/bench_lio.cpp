@@ -11,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "estimator/io/evaluation.hpp"
-#include "estimator/io/run_config.hpp"
+#include "estimator/eval/evaluation.hpp"
+#include "runner/run_config.hpp"
+#include "runner/run_loop.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "tools/args.hpp"
 #include "tools/bench/bench_suites.hpp"
 #include "tools/commands.hpp"
-#include "tools/lio_runner.hpp"
 
 namespace emvlio::tools {
 namespace {
@@ -44,21 +44,21 @@ struct MethodResult {
   std::int64_t reinit = 0;
 };
 
-double median(const LioRunResult& r, const char* stage) {
+double median(const runner::RunResult& r, const char* stage) {
   const auto it = r.stages.find(stage);
   return it == r.stages.end() ? 0.0 : it->second.median_ms;
 }
 
 // Table III's CPU%: the share of one core a stage keeps busy when the data plays at its own
 // rate (a ROS node's CPU% under `top`), i.e. its CPU time summed over the run per data time.
-double cpu_percent(const LioRunResult& r, const char* stage) {
+double cpu_percent(const runner::RunResult& r, const char* stage) {
   const auto it = r.stages.find(stage);
   if (it == r.stages.end() || r.data_duration_s <= 0.0) return 0.0;
   const double cpu_ms = it->second.mean_ms * static_cast<double>(it->second.count);
   return 100.0 * cpu_ms / (1e3 * r.data_duration_s);
 }
 
-MethodResult run_method(const Method& m, const io::RunConfig& base,
+MethodResult run_method(const Method& m, const runner::RunConfig& base,
                         std::shared_ptr<const sim::Simulation> sim) {
   odometry::EstimatorParams params = base.estimator;
   params.lidar.noise_removal.enabled = m.noise_removal;
@@ -70,16 +70,16 @@ MethodResult run_method(const Method& m, const io::RunConfig& base,
   // second core (the ikd-Tree's rebuild thread runs there).
   options.prefetch_lidar = false;
   auto source = sim::make_sim_source(sim, options);
-  const LioRunResult r = run_lio(*source, params, {});
+  const runner::RunResult r = runner::run_estimator(*source, params, {});
   MethodResult out;
   out.method = m;
-  out.points = mean_over_scans(
-      r.reports, [](const odometry::ScanReport& s) { return double(s.edge_points + s.planar_points); },
+  out.points = runner::mean_over_scans(
+      r.scans, [](const runner::ScanRow& s) { return double(s.edge_points + s.planar_points); },
       true);
-  out.iterations = mean_over_scans(
-      r.reports, [](const odometry::ScanReport& s) { return double(s.iterations); }, true);
-  out.nns_calls = mean_over_scans(
-      r.reports, [](const odometry::ScanReport& s) { return double(s.nns_calls); }, true);
+  out.iterations = runner::mean_over_scans(
+      r.scans, [](const runner::ScanRow& s) { return double(s.iterations); }, true);
+  out.nns_calls = runner::mean_over_scans(
+      r.scans, [](const runner::ScanRow& s) { return double(s.nns_calls); }, true);
   out.prehandle = median(r, "prehandle");
   out.nns = median(r, "nns");
   out.keyframe = median(r, "keyframe_extraction");
@@ -93,7 +93,7 @@ MethodResult run_method(const Method& m, const io::RunConfig& base,
   out.rtf = r.real_time_factor;
   out.cpu_rtf = r.cpu_real_time_factor;
   out.reinit = r.counters.reinitializations;
-  out.ate = r.trajectory.empty() ? -1.0 : io::evaluate(sim->ground_truth(200.0), r.trajectory).ape.rmse;
+  out.ate = r.trajectory.empty() ? -1.0 : eval::evaluate(sim->ground_truth(200.0), r.trajectory).ape.rmse;
   return out;
 }
 
@@ -144,7 +144,7 @@ int run_bench_lio(const Args& args) {
       .option("--rig", rig, "sensor rig YAML", "FILE")
       .repeated("--set", sets, "override a config key (rig keys as rig.a.b=v)", "KEY=VALUE");
   if (!p.parse(args)) return 0;
-  const io::RunConfig cfg = io::load_run_config(config, rig, sets);
+  const runner::RunConfig cfg = runner::load_run_config(config, rig, sets);
   std::vector<io::ConfigOverride> scenario_sets;
   if (duration_s > 0) scenario_sets.push_back({"duration_s", std::to_string(duration_s)});
   auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(scenario, scenario_sets),

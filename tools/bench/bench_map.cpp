@@ -33,8 +33,8 @@ namespace emvlio::tools {
 namespace {
 
 using map::Box;
-using map::Point;
-using map::PointVector;
+using common::Point;
+using common::PointVector;
 
 constexpr float kVoxel = 0.4f;
 constexpr int kRings = 32, kAzimuths = 240;

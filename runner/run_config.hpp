@@ -7,7 +7,7 @@
 #include "estimator/common/rig.hpp"
 #include "estimator/odometry/estimator_params.hpp"
 
-namespace emvlio::io {
+namespace emvlio::runner {
 
 struct RunConfig {
   odometry::EstimatorParams estimator;
@@ -20,4 +20,4 @@ RunConfig load_run_config(const std::string& estimator_path, const std::string& 
 // Writes config.yaml (tuning) and rig.yaml (rig) into dir; both load back unchanged.
 void write_effective_config(const RunConfig& config, const std::string& dir);
 
-}  // namespace emvlio::io
+}  // namespace emvlio::runner

@@ -1,5 +1,5 @@
 #pragma once
-// Trajectory evaluation exactly as evo (github.com/MichaelGrupp/evo) defines it, so that our
+// common::Trajectory evaluation exactly as evo (github.com/MichaelGrupp/evo) defines it, so that our
 // numbers equal `evo_ape tum gt est -a` / `evo_rpe tum gt est -a -d N -u f|m` to 1e-6:
 //
 //   association  evo/core/sync.py associate_trajectories + matching_time_indices: every stamp
@@ -29,9 +29,9 @@
 #include <Eigen/Core>
 
 #include "estimator/common/params.hpp"
-#include "estimator/io/trajectory_io.hpp"
+#include "estimator/common/nav_state.hpp"
 
-namespace emvlio::io {
+namespace emvlio::eval {
 
 class EvaluationError : public std::runtime_error {
  public:
@@ -91,8 +91,8 @@ struct EvaluationResult {
   std::size_t est_poses = 0;  // as given
   std::size_t matched = 0;    // after association
   AlignmentTransform alignment;
-  Trajectory groundtruth;  // associated ground truth
-  Trajectory estimate;     // associated and aligned estimate (same length)
+  common::Trajectory groundtruth;  // associated ground truth
+  common::Trajectory estimate;     // associated and aligned estimate (same length)
   ErrorStatistics ape;
   std::vector<double> ape_errors;  // one per matched pose [m]
   ErrorStatistics rpe;
@@ -108,28 +108,28 @@ IndexPairs matching_time_indices(const std::vector<double>& stamps_1,
                                  double offset_2);
 
 // evo's associate_trajectories (offset applied to `est`); returns {gt, est}, equally long.
-std::pair<Trajectory, Trajectory> associate(const Trajectory& gt, const Trajectory& est,
+std::pair<common::Trajectory, common::Trajectory> associate(const common::Trajectory& gt, const common::Trajectory& est,
                                             double max_diff_s, double time_offset_s);
 
 // Umeyama alignment of columns x onto y (3 x n each), evo's umeyama_alignment.
 AlignmentTransform umeyama_alignment(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& y,
                                      bool with_scale);
 // The estimate moved by the alignment: p' = R (s p) + t, R' = R R_i.
-Trajectory apply_alignment(const Trajectory& est, const AlignmentTransform& a);
+common::Trajectory apply_alignment(const common::Trajectory& est, const AlignmentTransform& a);
 
-std::vector<double> ape_translation_errors(const Trajectory& gt, const Trajectory& est);
+std::vector<double> ape_translation_errors(const common::Trajectory& gt, const common::Trajectory& est);
 
 // evo's filter_pairs_by_index / filter_pairs_by_path, consecutive pairs (all_pairs false).
 IndexPairs pairs_by_frames(std::size_t num_poses, std::size_t delta);
-IndexPairs pairs_by_path(const Trajectory& poses, double delta_m);
+IndexPairs pairs_by_path(const common::Trajectory& poses, double delta_m);
 
-std::vector<double> rpe_translation_errors(const Trajectory& gt, const Trajectory& est,
+std::vector<double> rpe_translation_errors(const common::Trajectory& gt, const common::Trajectory& est,
                                            const IndexPairs& pairs);
 
 ErrorStatistics compute_statistics(const std::vector<double>& errors);
 
 // The whole evaluation: associate (or pair by index), align, APE, RPE.
-EvaluationResult evaluate(const Trajectory& gt, const Trajectory& est,
+EvaluationResult evaluate(const common::Trajectory& gt, const common::Trajectory& est,
                           const EvaluationParams& params = {});
 
 // JSON text of a result (structure in docs/EVALUATION.md). nlohmann_json lives only in
@@ -143,4 +143,4 @@ std::string format_tables(const EvaluationResult& result);
 // decimal value (not ns * 1e-9, which can be one ulp off).
 double evo_seconds(common::Timestamp stamp);
 
-}  // namespace emvlio::io
+}  // namespace emvlio::eval

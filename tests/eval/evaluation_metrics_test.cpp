@@ -6,12 +6,13 @@
 
 #include "estimator/common/lie.hpp"
 #include "estimator/io/config.hpp"
-#include "estimator/io/evaluation.hpp"
+#include "estimator/eval/evaluation.hpp"
 
-namespace emvlio::io {
+namespace emvlio::eval {
 namespace {
 
 using common::StampedPose;
+using common::Trajectory;
 
 constexpr common::Timestamp kStep = 100'000'000;  // 10 Hz
 const double kSqrt2 = std::sqrt(2.0);
@@ -20,7 +21,7 @@ StampedPose pose_at(int i, const Eigen::Vector3d& p,
                     const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   StampedPose s;
   s.stamp = 1'000'000'000'000 + i * kStep;
-  s.T_world_body = common::make_isometry(R, p);
+  s.T_world_imu = common::make_isometry(R, p);
   return s;
 }
 
@@ -128,7 +129,7 @@ TEST(EvaluationHand, KnownOffset) {
   const Eigen::Vector3d c(0.1, -0.2, 0.3);
   const Trajectory gt = l_path();
   Trajectory est = gt;
-  for (auto& p : est) p.T_world_body.translation() += c;
+  for (auto& p : est) p.T_world_imu.translation() += c;
   const EvaluationResult none = evaluate(gt, est, params(Alignment::kNone));
   for (double e : none.ape_errors) EXPECT_NEAR(e, std::sqrt(0.14), 1e-12);
   EXPECT_NEAR(none.ape.std, 0.0, 1e-12);
@@ -145,7 +146,7 @@ TEST(EvaluationHand, Sim3RecoversScaleTwo) {
   const Trajectory gt = l_path();
   Trajectory est = gt;
   for (auto& p : est)
-    p.T_world_body.translation() = 0.5 * p.T_world_body.translation() + Eigen::Vector3d(5, 0, 0);
+    p.T_world_imu.translation() = 0.5 * p.T_world_imu.translation() + Eigen::Vector3d(5, 0, 0);
   const EvaluationResult sim3 = evaluate(gt, est, params(Alignment::kSim3));
   EXPECT_NEAR(sim3.alignment.scale, 2.0, 1e-12);
   EXPECT_NEAR(sim3.ape.max, 0.0, 1e-12);
@@ -213,7 +214,7 @@ TEST(EvaluationErrors, EmptyPairListAndCounts) {
 TEST(EvaluationJson, HasTheDocumentedStructure) {
   const Trajectory gt = l_path();
   Trajectory est = gt;
-  for (auto& p : est) p.T_world_body.translation() += Eigen::Vector3d(0.1, 0, 0);
+  for (auto& p : est) p.T_world_imu.translation() += Eigen::Vector3d(0.1, 0, 0);
   const EvaluationResult r = evaluate(gt, est, params(Alignment::kNone));
   const nlohmann::json j = nlohmann::json::parse(to_json(r));
   EXPECT_EQ(j["format"], "emvlio-evaluation");
@@ -233,20 +234,20 @@ TEST(EvaluationJson, HasTheDocumentedStructure) {
 }
 
 TEST(EvaluationParamsConfig, LoadsAndWritesThroughTheConfigVisitor) {
-  const EvaluationParams p = load_params_text<EvaluationParams>(
+  const EvaluationParams p = io::load_params_text<EvaluationParams>(
       "alignment: sim3\nrpe_delta: 10\nrpe_delta_unit: m\nmax_diff_s: 0.02\n", "eval.yaml");
   EXPECT_EQ(p.alignment, Alignment::kSim3);
   EXPECT_EQ(p.rpe_delta, 10.0);
   EXPECT_EQ(p.rpe_delta_unit, DeltaUnit::kMeters);
   EXPECT_EQ(p.max_diff_s, 0.02);
   EXPECT_TRUE(p.associate_by_time);
-  const EvaluationParams back = load_params_text<EvaluationParams>(params_to_yaml(p), "back.yaml");
+  const EvaluationParams back = io::load_params_text<EvaluationParams>(io::params_to_yaml(p), "back.yaml");
   EXPECT_EQ(back.alignment, p.alignment);
   EXPECT_EQ(back.rpe_delta_unit, p.rpe_delta_unit);
   EXPECT_EQ(back.rpe_delta, p.rpe_delta);
-  EXPECT_THROW(load_params_text<EvaluationParams>("alignment: affine\n", "eval.yaml"), ConfigError);
-  EXPECT_THROW(load_params_text<EvaluationParams>("max_diff_s: -1\n", "eval.yaml"), ConfigError);
+  EXPECT_THROW(io::load_params_text<EvaluationParams>("alignment: affine\n", "eval.yaml"), io::ConfigError);
+  EXPECT_THROW(io::load_params_text<EvaluationParams>("max_diff_s: -1\n", "eval.yaml"), io::ConfigError);
 }
 
 }  // namespace
-}  // namespace emvlio::io
+}  // namespace emvlio::eval

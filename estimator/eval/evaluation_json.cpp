@@ -2,9 +2,9 @@
 // includes nlohmann_json.
 #include <nlohmann/json.hpp>
 
-#include "estimator/io/evaluation.hpp"
+#include "estimator/eval/evaluation.hpp"
 
-namespace emvlio::io {
+namespace emvlio::eval {
 
 namespace {
 
@@ -79,4 +79,4 @@ std::string to_json(const EvaluationResult& r, bool per_pose) {
   return j.dump(2) + "\n";
 }
 
-}  // namespace emvlio::io
+}  // namespace emvlio::eval

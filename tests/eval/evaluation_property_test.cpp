@@ -7,12 +7,14 @@
 #include <gtest/gtest.h>
 
 #include "estimator/common/lie.hpp"
-#include "estimator/io/evaluation.hpp"
+#include "estimator/eval/evaluation.hpp"
+#include "estimator/io/trajectory_io.hpp"
 
-namespace emvlio::io {
+namespace emvlio::eval {
 namespace {
 
 using common::StampedPose;
+using common::Trajectory;
 using common::Timestamp;
 
 constexpr Timestamp kT0 = 1'625'138'320'000'000'000;  // a Newer College-like epoch
@@ -23,7 +25,7 @@ Trajectory at_stamps(const std::vector<Timestamp>& stamps) {
   for (std::size_t i = 0; i < stamps.size(); ++i) {
     StampedPose p;
     p.stamp = stamps[i];
-    p.T_world_body.translation() = Eigen::Vector3d(double(i), 0.5 * double(i % 3), 0.0);
+    p.T_world_imu.translation() = Eigen::Vector3d(double(i), 0.5 * double(i % 3), 0.0);
     t.push_back(p);
   }
   return t;
@@ -52,7 +54,7 @@ Trajectory random_walk(std::mt19937& rng, int n) {
     T = T * common::se3_exp(xi);
     StampedPose p;
     p.stamp = kT0 + i * 100 * kMs;
-    p.T_world_body = T;
+    p.T_world_imu = T;
     t.push_back(p);
   }
   return t;
@@ -64,7 +66,7 @@ Trajectory perturbed(const Trajectory& t, std::mt19937& rng, double sigma) {
   for (auto& p : out) {
     common::Vector6d xi;
     for (int k = 0; k < 6; ++k) xi[k] = g(rng);
-    p.T_world_body = p.T_world_body * common::se3_exp(xi);
+    p.T_world_imu = p.T_world_imu * common::se3_exp(xi);
   }
   return out;
 }
@@ -221,7 +223,7 @@ TEST(EvaluationProperty, AlignedApeVanishesForAGloballyMovedEstimate) {
   std::mt19937 rng(3);
   const Trajectory gt = random_walk(rng, 60);
   const Eigen::Isometry3d T = random_se3(rng, 100.0);
-  const EvaluationResult r = evaluate(gt, change_world_frame(T, gt));
+  const EvaluationResult r = evaluate(gt, io::change_world_frame(T, gt));
   EXPECT_LT(r.ape.max, 1e-9);
   EXPECT_LT(r.rpe.max, 1e-9);
   EXPECT_LT((r.alignment.R - T.linear().transpose()).norm(), 1e-9);
@@ -237,8 +239,8 @@ TEST(EvaluationProperty, RpeIsInvariantToAGlobalTransform) {
     p.rpe_delta = unit == DeltaUnit::kFrames ? 3.0 : 4.0;
     p.rpe_delta_unit = unit;
     const EvaluationResult a = evaluate(gt, est, p);
-    const EvaluationResult b = evaluate(change_world_frame(random_se3(rng), gt),
-                                        change_world_frame(random_se3(rng), est), p);
+    const EvaluationResult b = evaluate(io::change_world_frame(random_se3(rng), gt),
+                                        io::change_world_frame(random_se3(rng), est), p);
     ASSERT_EQ(a.rpe_pairs, b.rpe_pairs);
     ASSERT_GT(a.rpe.n, 5u);
     for (std::size_t i = 0; i < a.rpe_errors.size(); ++i)
@@ -255,8 +257,8 @@ TEST(EvaluationProperty, RpeEqualsPlainMatrixAlgebra) {
   const std::vector<double> e = rpe_translation_errors(gt, est, pairs);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto [i, j] = pairs[k];
-    const Eigen::Matrix4d Q = gt[i].T_world_body.matrix().inverse() * gt[j].T_world_body.matrix();
-    const Eigen::Matrix4d P = est[i].T_world_body.matrix().inverse() * est[j].T_world_body.matrix();
+    const Eigen::Matrix4d Q = gt[i].T_world_imu.matrix().inverse() * gt[j].T_world_imu.matrix();
+    const Eigen::Matrix4d P = est[i].T_world_imu.matrix().inverse() * est[j].T_world_imu.matrix();
     const Eigen::Matrix4d E = Q.inverse() * P;
     const double expected = E.topRightCorner<3, 1>().norm();
     EXPECT_NEAR(e[k], expected, 1e-9);
@@ -266,8 +268,8 @@ TEST(EvaluationProperty, RpeEqualsPlainMatrixAlgebra) {
 TEST(EvaluationProperty, Sim3AlignmentMakesScaledEstimateExact) {
   std::mt19937 rng(17);
   const Trajectory gt = random_walk(rng, 50);
-  Trajectory est = change_world_frame(random_se3(rng), gt);
-  for (auto& p : est) p.T_world_body.translation() *= 0.3;
+  Trajectory est = io::change_world_frame(random_se3(rng), gt);
+  for (auto& p : est) p.T_world_imu.translation() *= 0.3;
   EvaluationParams p;
   p.alignment = Alignment::kSim3;
   p.rpe_delta = 5.0;
@@ -329,8 +331,8 @@ TEST(EvaluationProperty, EndToEndEqualsNaiveFormulation) {
     if (keep(rng) == 0) continue;
     StampedPose p = noisy[i];
     p.stamp += jitter(rng) * kMs;
-    p.T_world_body = W * p.T_world_body;
-    p.T_world_body.translation() *= 0.8;
+    p.T_world_imu = W * p.T_world_imu;
+    p.T_world_imu.translation() *= 0.8;
     est.push_back(p);
   }
   for (Alignment align : {Alignment::kSe3, Alignment::kSim3}) {
@@ -358,16 +360,16 @@ TEST(EvaluationProperty, EndToEndEqualsNaiveFormulation) {
       ASSERT_EQ(r.matched, g.size());
       Eigen::Matrix3Xd x(3, e.size()), y(3, g.size());
       for (std::size_t i = 0; i < e.size(); ++i) {
-        x.col(i) = e[i].T_world_body.translation();
-        y.col(i) = g[i].T_world_body.translation();
+        x.col(i) = e[i].T_world_imu.translation();
+        y.col(i) = g[i].T_world_imu.translation();
       }
       const AlignmentTransform h = horn(x, y, align == Alignment::kSim3);
       std::vector<Eigen::Matrix4d> P(e.size()), Q(g.size());
       std::vector<double> ape;
       for (std::size_t i = 0; i < e.size(); ++i) {
-        Q[i] = g[i].T_world_body.matrix();
+        Q[i] = g[i].T_world_imu.matrix();
         P[i] = Eigen::Matrix4d::Identity();
-        P[i].topLeftCorner<3, 3>() = h.R * e[i].T_world_body.linear();
+        P[i].topLeftCorner<3, 3>() = h.R * e[i].T_world_imu.linear();
         P[i].topRightCorner<3, 1>() = h.scale * h.R * x.col(i) + h.t;
         ape.push_back((P[i].topRightCorner<3, 1>() - Q[i].topRightCorner<3, 1>()).norm());
       }
@@ -402,4 +404,4 @@ TEST(EvaluationProperty, EndToEndEqualsNaiveFormulation) {
 }
 
 }  // namespace
-}  // namespace emvlio::io
+}  // namespace emvlio::eval

@@ -1,4 +1,4 @@
-#include "estimator/io/evaluation.hpp"
+#include "estimator/eval/evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <Eigen/SVD>
 
-namespace emvlio::io {
+namespace emvlio::eval {
 
 namespace {
 
@@ -47,10 +47,10 @@ double pairwise_sum(const double* a, std::size_t n) {
 
 double sum(const std::vector<double>& v) { return pairwise_sum(v.data(), v.size()); }
 
-Eigen::Matrix3Xd positions(const Trajectory& t) {
+Eigen::Matrix3Xd positions(const common::Trajectory& t) {
   Eigen::Matrix3Xd p(3, static_cast<Eigen::Index>(t.size()));
   for (std::size_t i = 0; i < t.size(); ++i)
-    p.col(static_cast<Eigen::Index>(i)) = t[i].T_world_body.translation();
+    p.col(static_cast<Eigen::Index>(i)) = t[i].T_world_imu.translation();
   return p;
 }
 
@@ -67,7 +67,7 @@ void check_params(const EvaluationParams& p) {
 }  // namespace
 
 double evo_seconds(common::Timestamp stamp) {
-  return std::strtod(format_seconds(stamp).c_str(), nullptr);
+  return std::strtod(common::format_seconds(stamp).c_str(), nullptr);
 }
 
 IndexPairs matching_time_indices(const std::vector<double>& stamps_1,
@@ -109,13 +109,13 @@ IndexPairs matching_time_indices(const std::vector<double>& stamps_1,
   return out;
 }
 
-std::pair<Trajectory, Trajectory> associate(const Trajectory& gt, const Trajectory& est,
+std::pair<common::Trajectory, common::Trajectory> associate(const common::Trajectory& gt, const common::Trajectory& est,
                                             double max_diff_s, double time_offset_s) {
   // sync.associate_trajectories(traj_ref, traj_est): the shorter trajectory is searched in the
   // longer; with equal lengths the estimate is the shorter one.
   const bool est_longer = est.size() > gt.size();
-  const Trajectory& longer = est_longer ? est : gt;
-  const Trajectory& shorter = est_longer ? gt : est;
+  const common::Trajectory& longer = est_longer ? est : gt;
+  const common::Trajectory& shorter = est_longer ? gt : est;
   std::vector<double> s_short, s_long;
   for (const auto& p : shorter) s_short.push_back(evo_seconds(p.stamp));
   for (const auto& p : longer) s_long.push_back(evo_seconds(p.stamp));
@@ -126,7 +126,7 @@ std::pair<Trajectory, Trajectory> associate(const Trajectory& gt, const Trajecto
         "found no matching timestamps between ground truth and estimate with "
         "max. time diff " +
         number_text(max_diff_s) + " (s) and time offset " + number_text(time_offset_s) + " (s)");
-  Trajectory a_short, a_long;
+  common::Trajectory a_short, a_long;
   for (const auto& [is, il] : m) {
     a_short.push_back(shorter[is]);
     a_long.push_back(longer[il]);
@@ -160,22 +160,22 @@ AlignmentTransform umeyama_alignment(const Eigen::Matrix3Xd& x, const Eigen::Mat
   return a;
 }
 
-Trajectory apply_alignment(const Trajectory& est, const AlignmentTransform& a) {
+common::Trajectory apply_alignment(const common::Trajectory& est, const AlignmentTransform& a) {
   // align_trajectory: scale(s) then transform(se3(R, t)) from the left.
-  Trajectory out = est;
+  common::Trajectory out = est;
   for (auto& p : out) {
-    const Eigen::Vector3d scaled = a.scale * p.T_world_body.translation();
-    p.T_world_body.linear() = a.R * p.T_world_body.linear();
-    p.T_world_body.translation() = a.R * scaled + a.t;
+    const Eigen::Vector3d scaled = a.scale * p.T_world_imu.translation();
+    p.T_world_imu.linear() = a.R * p.T_world_imu.linear();
+    p.T_world_imu.translation() = a.R * scaled + a.t;
   }
   return out;
 }
 
-std::vector<double> ape_translation_errors(const Trajectory& gt, const Trajectory& est) {
+std::vector<double> ape_translation_errors(const common::Trajectory& gt, const common::Trajectory& est) {
   if (gt.size() != est.size()) throw EvaluationError("trajectories must have same number of poses");
   std::vector<double> e(gt.size());
   for (std::size_t i = 0; i < gt.size(); ++i)
-    e[i] = (est[i].T_world_body.translation() - gt[i].T_world_body.translation()).norm();
+    e[i] = (est[i].T_world_imu.translation() - gt[i].T_world_imu.translation()).norm();
   return e;
 }
 
@@ -187,7 +187,7 @@ IndexPairs pairs_by_frames(std::size_t num_poses, std::size_t delta) {
   return out;
 }
 
-IndexPairs pairs_by_path(const Trajectory& poses, double delta_m) {
+IndexPairs pairs_by_path(const common::Trajectory& poses, double delta_m) {
   // filter_pairs_by_path, all_pairs false: walk the path from pose 0 (which adds nothing), and
   // each time the path since the last reset reaches delta, that pose becomes an id and the
   // path restarts at zero. Pose 0 is an id only when delta is 0.
@@ -195,7 +195,7 @@ IndexPairs pairs_by_path(const Trajectory& poses, double delta_m) {
   double path = 0.0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const std::size_t prev = i == 0 ? 0 : i - 1;
-    path += (poses[i].T_world_body.translation() - poses[prev].T_world_body.translation()).norm();
+    path += (poses[i].T_world_imu.translation() - poses[prev].T_world_imu.translation()).norm();
     if (path >= delta_m) {
       ids.push_back(i);
       path = 0.0;
@@ -206,15 +206,15 @@ IndexPairs pairs_by_path(const Trajectory& poses, double delta_m) {
   return out;
 }
 
-std::vector<double> rpe_translation_errors(const Trajectory& gt, const Trajectory& est,
+std::vector<double> rpe_translation_errors(const common::Trajectory& gt, const common::Trajectory& est,
                                            const IndexPairs& pairs) {
   if (gt.size() != est.size()) throw EvaluationError("trajectories must have same number of poses");
   std::vector<double> e;
   e.reserve(pairs.size());
   for (const auto& [i, j] : pairs) {
     // RPE.rpe_base: E_i = (Q_i^-1 Q_j)^-1 (P_i^-1 P_j) (Sturm et al. 2012, eq. 1).
-    const Eigen::Isometry3d Q_rel = gt[i].T_world_body.inverse() * gt[j].T_world_body;
-    const Eigen::Isometry3d P_rel = est[i].T_world_body.inverse() * est[j].T_world_body;
+    const Eigen::Isometry3d Q_rel = gt[i].T_world_imu.inverse() * gt[j].T_world_imu;
+    const Eigen::Isometry3d P_rel = est[i].T_world_imu.inverse() * est[j].T_world_imu;
     e.push_back((Q_rel.inverse() * P_rel).translation().norm());
   }
   return e;
@@ -245,7 +245,7 @@ ErrorStatistics compute_statistics(const std::vector<double>& errors) {
   return s;
 }
 
-EvaluationResult evaluate(const Trajectory& gt, const Trajectory& est,
+EvaluationResult evaluate(const common::Trajectory& gt, const common::Trajectory& est,
                           const EvaluationParams& params) {
   check_params(params);
   if (gt.empty()) throw EvaluationError("the ground-truth trajectory has no poses");
@@ -316,4 +316,4 @@ std::string format_tables(const EvaluationResult& r) {
   return o.str();
 }
 
-}  // namespace emvlio::io
+}  // namespace emvlio::eval

@@ -1,0 +1,135 @@
+#include "runner/run_artifacts.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "estimator/io/atomic_file.hpp"
+#include "estimator/io/point_cloud_io.hpp"
+#include "estimator/io/trajectory_io.hpp"
+
+namespace emvlio::runner {
+
+namespace {
+
+nlohmann::json timing_json(const odometry::StageTiming& t) {
+  return {{"count", t.count}, {"mean_ms", t.mean_ms}, {"median_ms", t.median_ms},
+          {"p95_ms", t.p95_ms}};
+}
+
+nlohmann::json summary_json(std::vector<double> v) {
+  const odometry::StageTiming s = odometry::summarize(std::move(v));  // same statistics
+  return {{"mean", s.mean_ms}, {"median", s.median_ms}, {"p95", s.p95_ms}};
+}
+
+nlohmann::json scan_json(const ScanRow& s) {
+  nlohmann::json e = {{"stamp_ns", s.stamp},
+                      {"points_before_noise_removal", s.points_before_noise_removal},
+                      {"points_after_noise_removal", s.points_after_noise_removal},
+                      {"edge_points", s.edge_points},
+                      {"planar_points", s.planar_points},
+                      {"iterations", s.iterations},
+                      {"nns_calls", s.nns_calls},
+                      {"correspondences", s.correspondences},
+                      {"degenerate", s.degenerate},
+                      {"keyframe", s.keyframe},
+                      {"guess_from_provider", s.guess_from_provider},
+                      {"health", odometry::health_name(s.health)}};
+  if (!s.event.empty()) e["event"] = s.event;
+  return e;
+}
+
+nlohmann::json counters_json(const odometry::OdometryCounters& c) {
+  return {{"imu_samples", c.imu_samples},
+          {"imu_out_of_order", c.imu_out_of_order},
+          {"scans_received", c.scans_received},
+          {"scans_processed", c.scans_processed},
+          {"scans_skipped_initializing", c.scans_skipped_initializing},
+          {"scans_degraded", c.scans_degraded},
+          {"scans_after_failure", c.scans_after_failure},
+          {"camera_images", c.camera_images},
+          {"reinitializations", c.reinitializations},
+          {"static_initialization", c.static_initialization}};
+}
+
+// Per-scan sizes and search effort, summarized (search effort over the matched scans).
+void add_per_scan_summaries(const std::vector<ScanRow>& rows, nlohmann::json& j) {
+  std::vector<double> before, after, features, iterations, nns_calls, knn;
+  for (const auto& s : rows) {
+    before.push_back(s.points_before_noise_removal);
+    after.push_back(s.points_after_noise_removal);
+    features.push_back(s.edge_points + s.planar_points);
+    if (s.iterations == 0) continue;
+    iterations.push_back(s.iterations);
+    nns_calls.push_back(s.nns_calls);
+    knn.push_back(static_cast<double>(s.knn_queries));
+  }
+  j["points_per_scan"] = {{"before_noise_removal", summary_json(before)},
+                          {"after_noise_removal", summary_json(after)},
+                          {"features", summary_json(features)}};
+  j["iterations_per_scan"] = summary_json(iterations);
+  j["nns_calls_per_scan"] = summary_json(nns_calls);
+  j["knn_queries_per_scan"] = summary_json(knn);
+}
+
+void write_map_pcd(const std::string& path, const common::PointVector& points) {
+  io::PointCloudData cloud;
+  cloud.points.reserve(points.size());
+  for (const auto& p : points) {
+    common::LidarPoint q;
+    q.x = p.x();
+    q.y = p.y();
+    q.z = p.z();
+    cloud.points.push_back(q);
+  }
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  io::write_pcd(path, cloud);
+}
+
+}  // namespace
+
+std::string stats_to_json(const RunResult& r) {
+  nlohmann::json j;
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& [name, t] : r.stages) stages[name] = timing_json(t);
+  j["stages"] = stages;
+  add_per_scan_summaries(r.scans, j);
+  j["data_duration_s"] = r.data_duration_s;
+  j["estimator_wall_s"] = r.estimator_wall_s;
+  j["input_wall_s"] = r.source_wall_s;
+  j["real_time_factor"] = r.real_time_factor;
+  j["estimator_cpu_s"] = r.estimator_cpu_s;
+  j["cpu_real_time_factor"] = r.cpu_real_time_factor;
+  j["counters"] = counters_json(r.counters);
+  j["source"] = {{"imu_samples", r.source.imu_samples},
+                 {"lidar_scans", r.source.lidar_scans},
+                 {"camera_images", r.source.camera_images},
+                 {"dropped", r.source.dropped}};
+  j["final_health"] = odometry::health_name(r.final_health);
+  j["failure"] = r.failure;
+  j["map_points"] = r.map_points.size();
+  nlohmann::json scans = nlohmann::json::array();
+  for (const auto& s : r.scans) scans.push_back(scan_json(s));
+  j["scans"] = std::move(scans);
+  // Error handler "replace": an event that quotes foreign bytes never makes invalid JSON.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+std::optional<eval::EvaluationResult> write_run_artifacts(const std::string& dir,
+                                                          const RunResult& r,
+                                                          const common::Trajectory& ground_truth) {
+  io::write_tum(dir + "/trajectory.tum", r.trajectory);
+  io::write_kitti(dir + "/trajectory.kitti", r.trajectory);
+  write_map_pcd(dir + "/map.pcd", r.map_points);
+  io::write_file_atomically(dir + "/stats.json", stats_to_json(r));
+  if (ground_truth.empty()) return std::nullopt;
+  io::write_tum(dir + "/groundtruth.tum", ground_truth);
+  if (r.trajectory.size() < 3) return std::nullopt;
+  try {
+    eval::EvaluationResult ev = eval::evaluate(ground_truth, r.trajectory);
+    io::write_file_atomically(dir + "/evaluation.json", eval::to_json(ev, false));
+    return ev;
+  } catch (const eval::EvaluationError&) {
+    return std::nullopt;  // too few matched poses to align: no evaluation, not a failed run
+  }
+}
+
+}  // namespace emvlio::runner

@@ -1,0 +1,26 @@
+#pragma once
+// What a run leaves in its output folder, the same files from `emvlio run` and a server job:
+//   trajectory.tum, trajectory.kitti   the IMU pose at every scan end (all of them)
+//   map.pcd                            every map point (world frame, the map's voxels)
+//   stats.json                         stage timings, sizes per scan, counters, health (one schema)
+//   groundtruth.tum, evaluation.json   with ground truth: it in the IMU frame, and APE/RPE as
+//                                      `emvlio eval` computes them (SE(3) alignment)
+// The effective config (config.yaml, rig.yaml) is written before the run (run_config.hpp).
+#include <optional>
+#include <string>
+
+#include "estimator/eval/evaluation.hpp"
+#include "runner/run_loop.hpp"
+
+namespace emvlio::runner {
+
+// stats.json of a run.
+std::string stats_to_json(const RunResult& result);
+
+// Writes every artifact above into dir (each file atomically). Returns the evaluation when
+// there was ground truth and enough matched poses to align (else no evaluation.json).
+std::optional<eval::EvaluationResult> write_run_artifacts(const std::string& dir,
+                                                          const RunResult& result,
+                                                          const common::Trajectory& ground_truth);
+
+}  // namespace emvlio::runner

@@ -1,0 +1,111 @@
+#include "runner/run_loop.hpp"
+
+#include <chrono>
+#include <variant>
+
+#include "estimator/common/cpu_clock.hpp"
+
+namespace emvlio::runner {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+// The estimator runs on this thread, apart from the maps' rebuild workers (added at the end);
+// a source's own threads (the simulator's LiDAR worker) are not counted.
+double thread_cpu_s() { return 1e-9 * static_cast<double>(common::thread_cpu_ns()); }
+
+// Feeds one measurement (or the end of input) and accounts its estimator time.
+template <class Feed>
+std::vector<odometry::ScanReport> timed(RunResult& out, Feed&& feed) {
+  const auto t0 = Clock::now();
+  const double c0 = thread_cpu_s();
+  std::vector<odometry::ScanReport> done = feed();
+  out.estimator_cpu_s += thread_cpu_s() - c0;
+  out.estimator_wall_s += seconds_since(t0);
+  return done;
+}
+}  // namespace
+
+ScanRow row_of(const odometry::ScanReport& s) {
+  ScanRow r;
+  r.stamp = s.stamp;
+  r.points_before_noise_removal = static_cast<std::int32_t>(s.points_projected);
+  r.points_after_noise_removal = static_cast<std::int32_t>(s.points_after_noise_removal);
+  r.edge_points = static_cast<std::int32_t>(s.edge_points);
+  r.planar_points = static_cast<std::int32_t>(s.planar_points);
+  r.iterations = s.iterations;
+  r.nns_calls = s.nns_calls;
+  r.knn_queries = s.knn_queries;
+  r.correspondences = static_cast<std::int32_t>(s.correspondences);
+  r.degenerate = s.degenerate;
+  r.keyframe = s.keyframe;
+  r.guess_from_provider = s.guess_from_provider;
+  r.health = s.health;
+  r.event = s.event;
+  return r;
+}
+
+RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorParams& params,
+                        const std::vector<common::CameraParams>& cameras, RunObserver* observer,
+                        std::pair<common::Timestamp, common::Timestamp> span) {
+  RunResult out;
+  odometry::Odometry odo(params, source.rig(), cameras);
+  const bool span_known = span.second > span.first;
+  common::Timestamp first = 0, last = 0;  // of the measurements
+  bool any = false;
+  auto consume = [&](const std::vector<odometry::ScanReport>& done) {
+    for (const auto& r : done) {
+      out.trajectory.push_back({r.stamp, r.T_world_imu});
+      out.scans.push_back(row_of(r));
+    }
+    if (done.empty() || !observer) return;
+    RunProgress p;
+    p.scans = odo.counters().scans_processed;
+    p.sensor_time_s = common::to_seconds(last - first);
+    p.fraction = span_known ? static_cast<double>(last - span.first) / static_cast<double>(span.second - span.first) : 0.0;
+    p.estimator_wall_s = out.estimator_wall_s;
+    p.health = odo.health();
+    observer->on_scans(done, odo, p);
+  };
+  for (;;) {
+    const auto t0 = Clock::now();
+    std::optional<io::Measurement> m = source.next();
+    out.source_wall_s += seconds_since(t0);
+    if (!m) break;
+    const common::Timestamp stamp = io::stamp_of(*m);
+    if (!any) first = last = stamp;
+    any = true;
+    last = std::max(last, stamp);
+    if (observer) observer->before_measurement(stamp);
+    consume(timed(out, [&] { return std::visit([&odo](const auto& x) { return odo.process(x); }, *m); }));
+  }
+  consume(timed(out, [&] { return odo.finish(); }));
+  out.estimator_cpu_s += 1e-3 * odo.map_worker_cpu_ms();
+  out.stages = odo.stage_stats().summaries();
+  out.counters = odo.counters();
+  out.source = source.stats();
+  out.final_health = odo.health();
+  out.failure = odo.failure();
+  out.data_duration_s = any ? common::to_seconds(last - first) : 0.0;
+  out.real_time_factor = out.estimator_wall_s > 0 ? out.data_duration_s / out.estimator_wall_s : 0;
+  out.cpu_real_time_factor = out.estimator_cpu_s > 0 ? out.data_duration_s / out.estimator_cpu_s : 0;
+  out.map_points = odo.map_points();
+  out.final_snapshot = odo.snapshot();
+  return out;
+}
+
+double mean_over_scans(const std::vector<ScanRow>& scans, double (*field)(const ScanRow&),
+                       bool matched_only) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto& r : scans) {
+    if (matched_only && r.iterations == 0) continue;
+    sum += field(r);
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+}  // namespace emvlio::runner

@@ -1,0 +1,87 @@
+#pragma once
+// The run loop shared by `emvlio run`, `emvlio bench lio`, server jobs and the integration
+// tests: measurements from a source into the Odometry, scan reports out to an observer
+// (progress, snapshots, cancellation, pacing). Reading the source (decoding, simulation) is
+// timed apart from the estimator, so real_time_factor = data duration / estimator wall time.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "estimator/common/nav_state.hpp"
+#include "estimator/io/sequence_source.hpp"
+#include "estimator/odometry/estimator_params.hpp"
+#include "estimator/odometry/odometry.hpp"
+
+namespace emvlio::runner {
+
+// What stats.json keeps of one scan (a compact row: an hour at 10 Hz is 36k of them).
+struct ScanRow {
+  common::Timestamp stamp = 0;
+  std::int32_t points_before_noise_removal = 0;
+  std::int32_t points_after_noise_removal = 0;
+  std::int32_t edge_points = 0;
+  std::int32_t planar_points = 0;
+  std::int32_t iterations = 0;
+  std::int32_t nns_calls = 0;
+  std::int64_t knn_queries = 0;
+  std::int32_t correspondences = 0;
+  bool degenerate = false;
+  bool keyframe = false;
+  bool guess_from_provider = false;
+  odometry::Health health = odometry::Health::kOk;
+  std::string event;
+};
+
+ScanRow row_of(const odometry::ScanReport& report);
+
+struct RunProgress {
+  std::int64_t scans = 0;         // processed so far
+  double sensor_time_s = 0.0;     // since the first measurement
+  double fraction = 0.0;          // of the input's span (0 when the span is unknown)
+  double estimator_wall_s = 0.0;  // inside the estimator so far
+  odometry::Health health = odometry::Health::kInitializing;
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  // Before each measurement is fed (pacing, cancellation: throw to stop the run).
+  virtual void before_measurement(common::Timestamp /*stamp*/) {}
+  // After a measurement that completed scans: their reports, in time order.
+  virtual void on_scans(const std::vector<odometry::ScanReport>& /*reports*/,
+                        const odometry::Odometry& /*odometry*/, const RunProgress& /*progress*/) {}
+};
+
+struct RunResult {
+  common::Trajectory trajectory;  // IMU frame at every scan end
+  std::vector<ScanRow> scans;
+  std::map<std::string, odometry::StageTiming> stages;
+  odometry::OdometryCounters counters;
+  io::SourceStats source;
+  odometry::Health final_health = odometry::Health::kInitializing;
+  std::string failure;            // why the estimator gave up, when final_health is failed
+  double data_duration_s = 0.0;   // first to last measurement stamp
+  double estimator_wall_s = 0.0;  // inside Odometry::process / finish
+  double source_wall_s = 0.0;     // inside SequenceSource::next
+  double real_time_factor = 0.0;  // data_duration_s / estimator_wall_s
+  // CPU time of the estimator: the calling thread inside Odometry::process / finish plus the
+  // maps' rebuild workers, not a source's own threads (differs from wall time when the
+  // machine is shared: the figure to compare across loads), and data duration / that.
+  double estimator_cpu_s = 0.0;
+  double cpu_real_time_factor = 0.0;
+  common::PointVector map_points;  // world frame, every map point
+  std::shared_ptr<const odometry::OdometrySnapshot> final_snapshot;
+};
+
+// Runs the estimator over the whole source. `span` is the input's [start, end] for progress
+// ({0, 0}: unknown). Exceptions from the source, the estimator or the observer propagate.
+RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorParams& params,
+                        const std::vector<common::CameraParams>& cameras,
+                        RunObserver* observer = nullptr,
+                        std::pair<common::Timestamp, common::Timestamp> span = {0, 0});
+
+// Mean of a per-scan quantity over the scans that ran scan matching (all scans for sizes).
+double mean_over_scans(const std::vector<ScanRow>& scans, double (*field)(const ScanRow&),
+                       bool matched_only);
+
+}  // namespace emvlio::runner
