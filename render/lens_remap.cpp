@@ -18,59 +18,50 @@ inline std::uint8_t bilinear_grey(const std::uint8_t* p, std::ptrdiff_t below, f
   return static_cast<std::uint8_t>(static_cast<int>(static_cast<double>(v) + 0.5));
 }
 
-// Undistorted normalized coordinates of output pixel (u, v).
-bool pixel_ray(const PinholeCamera& c, double u, double v, Eigen::Vector2d& out) {
-  return undistort(c, Eigen::Vector2d((u - c.cx) / c.fx, (v - c.cy) / c.fy), out);
+bool has_ray(const Eigen::Vector2d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
+
+bool same_lens(const std::shared_ptr<const LensTable>& a, const std::shared_ptr<const LensTable>& b) {
+  return a == b || (a && b && same_lens_table(*a, *b));
 }
 
 }  // namespace
 
 bool same_camera(const PinholeCamera& a, const PinholeCamera& b) {
   return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
-         a.cx == b.cx && a.cy == b.cy && a.lens == b.lens && a.distortion == b.distortion &&
+         a.cx == b.cx && a.cy == b.cy && same_lens(a.lens, b.lens) &&
          a.near_m == b.near_m && a.far_m == b.far_m;
 }
 
 LensRemap make_lens_remap(const PinholeCamera& cam, int max_side) {
-  // Bounds of the undistorted rays over the border (1 px beyond, for the bilinear taps) and a
-  // coarse interior grid.
+  if (!cam.lens || cam.lens->width != cam.width || cam.lens->height != cam.height ||
+      cam.lens->rays.size() != static_cast<std::size_t>(cam.width + 2) * (cam.height + 2))
+    throw RenderError("camera: the lens table does not match the image size");
+  // Bounds of the rays over the image and its one-pixel frame (for the bilinear taps).
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-  int failed = 0;
-  auto include = [&](double u, double v) {
-    Eigen::Vector2d p;
-    if (!pixel_ray(cam, u, v, p)) {
+  std::size_t failed = 0;
+  for (const Eigen::Vector2d& p : cam.lens->rays) {
+    if (!has_ray(p)) {
       ++failed;
-      return;
+      continue;
     }
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
-  };
-  for (int u = -1; u <= cam.width; ++u) {
-    include(u, -1.0);
-    include(u, cam.height);
   }
-  for (int v = -1; v <= cam.height; ++v) {
-    include(-1.0, v);
-    include(cam.width, v);
-  }
-  for (int v = 0; v < cam.height; v += 8)
-    for (int u = 0; u < cam.width; u += 8) include(u, v);
   if (failed > 0 || !(hi.x() > lo.x() && hi.y() > lo.y()))
-    throw RenderError("camera model: " + std::to_string(failed) +
+    throw RenderError("camera lens: " + std::to_string(failed) +
                       " pixels have no ray in front of the camera (field of view near or "
                       "beyond 180 deg, or distortion not invertible there)");
 
   LensRemap remap;
   PinholeCamera& s = remap.source;
   s = cam;
-  s.lens = LensModel::kPinhole;
-  s.distortion = {0.0, 0.0, 0.0, 0.0};
+  s.lens = nullptr;
   // Same focal length as the camera (the centre keeps its sampling density) unless the
   // covering image would exceed max_side.
   const double need_w = (hi.x() - lo.x()) * cam.fx + 4.0, need_h = (hi.y() - lo.y()) * cam.fy + 4.0;
   const double scale = std::min(1.0, max_side / std::max(need_w, need_h));
   if (scale < 0.25)
-    throw RenderError("camera model: field of view too wide for a pinhole render (" +
+    throw RenderError("camera lens: field of view too wide for a pinhole render (" +
                       std::to_string(static_cast<int>(need_w)) + " px needed)");
   s.fx = cam.fx * scale;
   s.fy = cam.fy * scale;
@@ -84,8 +75,7 @@ LensRemap make_lens_remap(const PinholeCamera& cam, int max_side) {
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u) {
       LensRemap::Tap& tap = remap.taps[static_cast<std::size_t>(v) * cam.width + u];
-      Eigen::Vector2d p;
-      if (!pixel_ray(cam, u, v, p)) continue;
+      const Eigen::Vector2d& p = cam.lens->ray(u, v);
       const double su = s.fx * p.x() + s.cx, sv = s.fy * p.y() + s.cy;
       const int x0 = static_cast<int>(std::floor(su)), y0 = static_cast<int>(std::floor(sv));
       if (x0 < 0 || y0 < 0 || x0 + 1 >= s.width || y0 + 1 >= s.height) continue;

@@ -1,6 +1,6 @@
 #pragma once
-// The distortion remap of MeshRenderer (no GL): which wide pinhole image to render for a
-// distorted camera, and per output pixel where to sample it.
+// The lens remap of MeshRenderer (no GL): which wide pinhole image to render for a camera
+// with a LensTable, and per output pixel where to sample it.
 #include <cstdint>
 #include <vector>
 
@@ -10,7 +10,7 @@
 namespace emvlio::render {
 
 struct LensRemap {
-  PinholeCamera source;  // the undistorted pinhole camera that is rendered (lens = kPinhole)
+  PinholeCamera source;  // the pinhole camera that is rendered (no lens)
   struct Tap {
     std::int32_t base = -1;  // index of the top-left of 4 bilinear taps in source; -1: none
     float wx = 0.0f, wy = 0.0f;
@@ -22,10 +22,11 @@ struct LensRemap {
   std::vector<std::int32_t> base_bottom_up;
 };
 
+// Same intrinsics, clip range and lens (the same table, or equal content).
 bool same_camera(const PinholeCamera& a, const PinholeCamera& b);
 
-// Throws RenderError when the distorted field of view cannot be covered by a pinhole image of
-// at most max_side pixels (e.g. fisheye beyond ~170 deg).
+// For a camera with a lens. Throws RenderError when a pixel has no ray or the rays cannot be
+// covered by a pinhole image of at most max_side pixels (e.g. fisheye beyond ~170 deg).
 LensRemap make_lens_remap(const PinholeCamera& camera, int max_side);
 
 // Applies the remap to a rendered source frame (grey bilinear, depth nearest).

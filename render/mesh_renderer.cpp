@@ -79,6 +79,10 @@ void check_camera(const PinholeCamera& c) {
     throw RenderError("camera: fx, fy must be > 0 and cx, cy finite");
   if (!(c.near_m > 0.0) || !(c.far_m > c.near_m))
     throw RenderError("camera: need 0 < near_m < far_m");
+  if (c.lens && (c.lens->width != c.width || c.lens->height != c.height))
+    throw RenderError("camera: lens table of " + std::to_string(c.lens->width) + "x" +
+                      std::to_string(c.lens->height) + " for a " + std::to_string(c.width) + "x" +
+                      std::to_string(c.height) + " image");
 }
 
 struct GpuMesh {
@@ -97,7 +101,7 @@ struct MeshRenderer::Impl {
   // fbo: grey + depth + z-buffer; grey_fbo: the same grey and z-buffer storage, no depth.
   GLuint fbo = 0, grey_fbo = 0, grey_rb = 0, depth_rb = 0, zbuffer_rb = 0;
   int fb_width = 0, fb_height = 0;
-  std::vector<std::pair<PinholeCamera, LensRemap>> remaps;  // one per camera model seen
+  std::vector<std::pair<PinholeCamera, LensRemap>> remaps;  // one per camera and lens seen
   std::vector<std::uint8_t> readback;  // render_grey's bottom-up scratch, reused
 
   Impl(OffscreenContext& c, const MeshWorld& world, const MeshRendererOptions& options);
@@ -307,7 +311,7 @@ const std::uint8_t* MeshRenderer::Impl::render_grey_bottom_up(
 const LensRemap& MeshRenderer::Impl::remap_for(const PinholeCamera& camera) {
   for (const auto& [cam, r] : remaps)
     if (same_camera(cam, camera)) return r;
-  // Once per camera model (the undistortion is the slow part).
+  // Once per camera and lens (a table of taps for every output pixel).
   remaps.emplace_back(camera, make_lens_remap(camera, kMaxSide));
   return remaps.back().second;
 }
@@ -320,7 +324,7 @@ MeshRenderer::~MeshRenderer() = default;
 CameraFrame MeshRenderer::render(const PinholeCamera& camera, const Eigen::Isometry3d& T_world_cam) {
   check_camera(camera);
   impl_->ctx.make_current();
-  if (camera.lens == LensModel::kPinhole) return impl_->render_pinhole(camera, T_world_cam);
+  if (!camera.lens) return impl_->render_pinhole(camera, T_world_cam);
   const LensRemap& remap = impl_->remap_for(camera);
   const CameraFrame wide = impl_->render_pinhole(remap.source, T_world_cam);
   return apply_lens_remap(remap, camera, wide);
@@ -330,7 +334,7 @@ void MeshRenderer::render_grey(const PinholeCamera& camera, const Eigen::Isometr
                                Image& grey) {
   check_camera(camera);
   impl_->ctx.make_current();
-  if (camera.lens != LensModel::kPinhole) {
+  if (camera.lens) {
     const LensRemap& remap = impl_->remap_for(camera);
     apply_lens_remap_grey_bottom_up(remap, camera, impl_->render_grey_bottom_up(remap.source, T_world_cam), grey);
     return;

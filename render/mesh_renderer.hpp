@@ -3,12 +3,12 @@
 // image + metric depth. A MeshRenderer uploads a world once and renders many poses.
 //
 // Camera frame: x right, y down, z forward; pose T_world_cam. Pixel (u, v) = (0, 0) is the
-// centre of the top-left pixel: u = fx * x / z + cx (OpenCV convention). Lens distortion is
-// applied after rendering by remapping: the pinhole image is rendered wide enough to cover the
-// distorted field of view, then each output pixel is undistorted (iteratively, once per camera
-// model, cached) and sampled bilinearly, so a world point appears where the camera model's
-// project() puts it. Depth is sampled nearest (no blending across edges), z in the camera.
-#include <array>
+// centre of the top-left pixel: u = fx * x / z + cx (OpenCV convention). A lens (distortion)
+// comes in as data, a LensTable of the ray each pixel sees (render/ has no camera model): the
+// pinhole image is rendered wide enough to cover those rays, then each output pixel samples
+// it bilinearly at its ray (the remap is built once per lens, cached), so a world point
+// appears where the table says. Depth is sampled nearest (no blending across edges), z in the
+// camera.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "render/image.hpp"
+#include "render/lens.hpp"
 #include "render/offscreen_context.hpp"
 
 namespace emvlio::render {
@@ -39,27 +40,16 @@ struct MeshWorld {
   std::vector<TexturedMesh> meshes;
 };
 
-enum class LensModel { kPinhole, kRadtan, kEquidistant };
-
 struct PinholeCamera {
   int width = 720;
   int height = 540;
   double fx = 400.0, fy = 400.0, cx = 359.5, cy = 269.5;
-  LensModel lens = LensModel::kPinhole;
-  // radtan: k1 k2 p1 p2 (OpenCV order); equidistant (Kannala-Brandt): k1 k2 k3 k4.
-  std::array<double, 4> distortion{0.0, 0.0, 0.0, 0.0};
+  // null: an ideal pinhole. Otherwise a table of this width x height (checked), shared so a
+  // camera is cheap to copy; the renderer recognises a lens by its content.
+  std::shared_ptr<const LensTable> lens;
   double near_m = 0.1;
   double far_m = 500.0;
 };
-
-// The camera models as the renderer applies them (tests and the simulator use the same maths):
-// normalized pinhole coordinates (x/z, y/z) -> distorted normalized coordinates.
-Eigen::Vector2d distort(const PinholeCamera& camera, const Eigen::Vector2d& undistorted);
-// Inverse of distort() by Gauss-Newton; returns false if it did not converge.
-bool undistort(const PinholeCamera& camera, const Eigen::Vector2d& distorted,
-               Eigen::Vector2d& undistorted);
-// Pixel of a camera-frame point (z > 0), with distortion.
-Eigen::Vector2d project(const PinholeCamera& camera, const Eigen::Vector3d& p_cam);
 
 struct CameraFrame {
   Image grey;        // 1 channel, width x height

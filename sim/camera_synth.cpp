@@ -2,24 +2,44 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace emvlio::sim {
 
+render::LensTable lens_table(const vision::CameraModel& model) {
+  auto ray = [&model](double u, double v) -> std::optional<Eigen::Vector2d> {
+    const vision::UndistortResult r = model.undistort(model.from_pixel({u, v}));
+    if (!r.converged) return std::nullopt;
+    return r.normalized;
+  };
+  return render::make_lens_table(model.width(), model.height(), ray);
+}
+
 render::PinholeCamera to_pinhole(const common::CameraParams& c) {
+  const vision::CameraModel model(c);
   render::PinholeCamera p;
   p.width = c.width;
   p.height = c.height;
-  p.fx = c.intrinsics[0];
-  p.fy = c.intrinsics[1];
-  p.cx = c.intrinsics[2];
-  p.cy = c.intrinsics[3];
-  p.lens = c.model == common::CameraModel::kPinholeEquidistant ? render::LensModel::kEquidistant
-                                                               : render::LensModel::kRadtan;
-  for (int i = 0; i < 4; ++i) p.distortion[static_cast<std::size_t>(i)] = c.distortion[i];
+  p.fx = model.fx();
+  p.fy = model.fy();
+  p.cx = model.cx();
+  p.cy = model.cy();
+  p.lens = std::make_shared<const render::LensTable>(lens_table(model));
   p.near_m = 0.05;
   p.far_m = 2000.0;  // the sky box
   return p;
 }
+
+namespace {
+
+// Cameras with one lens share its table: it is built once, and the renderer finds its remap
+// by pointer.
+bool same_lens(const common::CameraParams& a, const common::CameraParams& b) {
+  return a.model == b.model && a.intrinsics == b.intrinsics && a.distortion == b.distortion &&
+         a.width == b.width && a.height == b.height;
+}
+
+}  // namespace
 
 render::MeshWorld to_mesh_world(const World& world, bool with_sky) {
   render::MeshWorld out;
@@ -39,7 +59,11 @@ render::MeshWorld to_mesh_world(const World& world, bool with_sky) {
 CameraSynthesizer::CameraSynthesizer(const World& world, std::vector<common::CameraParams> cameras,
                                      CameraTextureFilter filter)
     : cameras_(std::move(cameras)) {
-  for (const auto& c : cameras_) pinholes_.push_back(to_pinhole(c));
+  for (std::size_t i = 0; i < cameras_.size(); ++i) {
+    std::size_t j = 0;
+    while (j < i && !same_lens(cameras_[j], cameras_[i])) ++j;
+    pinholes_.push_back(j < i ? pinholes_[j] : to_pinhole(cameras_[i]));
+  }
   context_ = std::make_unique<render::OffscreenContext>();
   render::MeshRendererOptions options;
   options.filter = filter == CameraTextureFilter::kTrilinear ? render::TextureFilter::kTrilinear

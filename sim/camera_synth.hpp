@@ -1,6 +1,6 @@
 #pragma once
 // The rig's cameras rendered through render::MeshRenderer (textured world, pinhole + lens
-// distortion by remapping), then degraded: sensor noise and the scenario's faults. Owns the
+// distortion by remapping, the lens a table built from vision::CameraModel), then degraded: sensor noise and the scenario's faults. Owns the
 // OSMesa context, so it must be created and used on one thread (render/ checks this), and
 // nothing of it exists in a run without cameras.
 #include <cstdint>
@@ -10,13 +10,17 @@
 
 #include "estimator/common/measurements.hpp"
 #include "estimator/common/rig.hpp"
+#include "estimator/vision/camera_model.hpp"
 #include "render/mesh_renderer.hpp"
 #include "sim/scenario_params.hpp"
 #include "sim/world.hpp"
 
 namespace emvlio::sim {
 
-// The renderer's camera for a rig camera (same intrinsics, lens model and distortion).
+// The ray of every pixel of the model's image (and a one-pixel frame), as the renderer takes
+// a lens: vision::CameraModel::undistort of the pixel, none where it does not converge.
+render::LensTable lens_table(const vision::CameraModel& model);
+// The renderer's camera for a rig camera: its intrinsics and its lens table.
 render::PinholeCamera to_pinhole(const common::CameraParams& camera);
 render::MeshWorld to_mesh_world(const World& world, bool with_sky = true);
 

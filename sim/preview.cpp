@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimator/vision/camera_model.hpp"
 #include "sim/camera_synth.hpp"
 
 namespace emvlio::sim {
@@ -23,11 +24,20 @@ render::Image top_view(const Simulation& sim, int size_px) {
   const Eigen::AlignedBox3d& b = sim.world().bounds;
   const Eigen::Vector3d centre = b.center();
   const double half = 0.55 * std::max(b.sizes().x(), b.sizes().y());
+  // A narrow lens from high up (nearly orthographic), ideal pinhole: no lens table.
+  const double height = 3.0 * half;
+  common::CameraParams top;
+  top.width = top.height = size_px;
+  top.intrinsics << size_px / 2.0 * height / half, size_px / 2.0 * height / half,
+      (size_px - 1) / 2.0, (size_px - 1) / 2.0;
+  top.distortion.setZero();
+  const vision::CameraModel model(top);
   render::PinholeCamera cam;
   cam.width = cam.height = size_px;
-  const double height = 3.0 * half;  // a narrow lens from high up: nearly orthographic
-  cam.fx = cam.fy = size_px / 2.0 * height / half;
-  cam.cx = cam.cy = (size_px - 1) / 2.0;
+  cam.fx = model.fx();
+  cam.fy = model.fy();
+  cam.cx = model.cx();
+  cam.cy = model.cy();
   cam.far_m = height + 50.0;
   // Camera x right = world x, y down = world -y, z forward = world -z.
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
@@ -38,11 +48,15 @@ render::Image top_view(const Simulation& sim, int size_px) {
   render::Image img = renderer.render(cam, T_world_cam).grey;
   const Eigen::Isometry3d T_cam_world = T_world_cam.inverse();
   const auto poses = sim.ground_truth(20.0);
+  auto pixel = [&](const common::StampedPose& p) {
+    return model.project(T_cam_world * p.T_world_body.translation());
+  };
   for (int pass = 0; pass < 2; ++pass)
     for (const auto& p : poses)
-      dot(img, render::project(cam, T_cam_world * p.T_world_body.translation()), pass == 0 ? 3 : 1,
-          pass == 0 ? 255 : 0);
-  if (!poses.empty()) dot(img, render::project(cam, T_cam_world * poses.front().T_world_body.translation()), 7, 255);
+      if (const vision::ProjectResult px = pixel(p); px.valid)
+        dot(img, px.pixel, pass == 0 ? 3 : 1, pass == 0 ? 255 : 0);
+  if (!poses.empty())
+    if (const vision::ProjectResult px = pixel(poses.front()); px.valid) dot(img, px.pixel, 7, 255);
   return img;
 }
 

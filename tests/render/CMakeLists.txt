@@ -35,7 +35,7 @@ add_dependencies(emvlio_render_process_tests render_test_helper)
 # OpenCV (-> libGLX, libGLdispatch) and OSMesa in one executable, as in the server.
 emvlio_add_test(emvlio_render_opencv_tests
   SOURCES opencv_link_test.cpp
-  LIBS emvlio_render emvlio_render_test_util opencv_core opencv_calib3d
+  LIBS emvlio_render emvlio_render_test_util opencv_core
   LABELS render)
 
 # Export: the test re-imports the files with assimp (the library only exports).

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "render/mesh_renderer.hpp"
+#include "tests/render/test_lens.hpp"
 
 namespace emvlio::render {
 namespace {
@@ -37,15 +38,24 @@ TexturedMesh plane(const Eigen::Vector3f& origin, const Eigen::Vector3f& a, cons
   return m;
 }
 
-PinholeCamera camera(LensModel lens) {
+// No lens, and two made-up lens tables (tests/render/test_lens.hpp): barrel-like and its
+// opposite.
+enum class Lens { kNone, kBarrel, kPincushion };
+
+PinholeCamera camera(Lens lens) {
   PinholeCamera c;  // 720 x 540, like the simulator's
   c.fx = c.fy = 360.0;
   c.cx = 359.5;
   c.cy = 269.5;
-  c.lens = lens;
-  if (lens == LensModel::kRadtan) c.distortion = {-0.05, 0.01, 0.001, -0.0005};
-  if (lens == LensModel::kEquidistant) c.distortion = {-0.04217, -0.00413, 0.00179, -0.00063};
+  if (lens == Lens::kBarrel) c.lens = testing::warped_lens(c, 0.12);
+  if (lens == Lens::kPincushion) c.lens = testing::warped_lens(c, -0.06);
   return c;
+}
+
+// The ray the camera sees at pixel centre (u, v): from its lens table, or the pinhole's.
+Eigen::Vector2d pixel_ray(const PinholeCamera& c, int u, int v) {
+  if (c.lens) return c.lens->ray(u, v);
+  return {(u - c.cx) / c.fx, (v - c.cy) / c.fy};
 }
 
 Eigen::Isometry3d look_pose() {
@@ -66,11 +76,11 @@ MeshWorld slanted_world() {
   return w;
 }
 
-class MeshRendererLens : public ::testing::TestWithParam<LensModel> {};
+class MeshRendererLens : public ::testing::TestWithParam<Lens> {};
 
-// Property: for world points on the plane, the camera model's project() gives the pixel where
-// the renderer shows that point: grey = texture value at its uv, depth = its camera z.
-TEST_P(MeshRendererLens, WorldPointsAppearWhereTheCameraModelProjectsThem) {
+// Property: at every sampled pixel the renderer shows the world point on that pixel's ray (the
+// lens table's, or the pinhole's): grey = texture value at its uv, depth = its camera z.
+TEST_P(MeshRendererLens, EachPixelShowsTheWorldAlongItsTableRay) {
   OffscreenContext ctx;
   MeshRenderer renderer(ctx, slanted_world());
   const PinholeCamera cam = camera(GetParam());
@@ -81,32 +91,42 @@ TEST_P(MeshRendererLens, WorldPointsAppearWhereTheCameraModelProjectsThem) {
   const Eigen::Vector3d o(0, 0, 6), a = Eigen::Vector3d(1, 0, 0.3) * 4, b = Eigen::Vector3d(0, 1, 0) * 4;
   int checked = 0;
   double worst_grey = 0.0, worst_depth = 0.0;
-  for (double s = -1.0; s <= 1.0; s += 0.037)
-    for (double t = -1.0; t <= 1.0; t += 0.041) {
-      const Eigen::Vector3d p_world = o + s * a + t * b;  // uv = (s, t) periods
-      const Eigen::Vector3d p_cam = T_world_cam.inverse() * p_world;
-      const Eigen::Vector2d px = project(cam, p_cam);
-      const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
-      if (u < 2 || v < 2 || u >= cam.width - 2 || v >= cam.height - 2) continue;
-      if (std::abs(px.x() - u) > 0.1 || std::abs(px.y() - v) > 0.1) continue;  // near centres
+  for (int v = 2; v < cam.height - 2; v += 9)
+    for (int u = 2; u < cam.width - 2; u += 11) {
+      // Camera ray (x, y, 1) meets the plane o + s a + t b: [d, -a, -b] (z, s, t) = o - c.
+      const Eigen::Vector2d n = pixel_ray(cam, u, v);
+      Eigen::Matrix3d A;
+      A << T_world_cam.linear() * Eigen::Vector3d(n.x(), n.y(), 1.0), -a, -b;
+      const Eigen::Vector3d zst = A.partialPivLu().solve(o - T_world_cam.translation());
+      if (std::abs(zst.y()) > 1.0 || std::abs(zst.z()) > 1.0) continue;  // off the plane
       ++checked;
-      const double expected = smooth_value(s, t);
-      worst_grey = std::max(worst_grey, std::abs(f.grey.at(u, v)[0] - expected));
-      worst_depth = std::max(worst_depth, std::abs(f.depth.at(u, v) - p_cam.z()));
+      worst_grey = std::max(worst_grey, std::abs(f.grey.at(u, v)[0] - smooth_value(zst.y(), zst.z())));
+      worst_depth = std::max(worst_depth, std::abs(f.depth.at(u, v) - zst.x()));
     }
-  EXPECT_GT(checked, 20);
+  EXPECT_GT(checked, 2000);
   EXPECT_LT(worst_grey, 4.0);   // quantization + bilinear/trilinear filtering of a smooth texture
-  EXPECT_LT(worst_depth, 0.03);  // nearest-sample on a slanted plane at 0.1 px from a centre
+  EXPECT_LT(worst_depth, 0.03);  // nearest sample of the source (<= 0.5 px off) on a slanted plane
 }
 
 INSTANTIATE_TEST_SUITE_P(Lenses, MeshRendererLens,
-                         ::testing::Values(LensModel::kPinhole, LensModel::kRadtan,
-                                           LensModel::kEquidistant));
+                         ::testing::Values(Lens::kNone, Lens::kBarrel, Lens::kPincushion));
+
+// The same camera with two lens tables: the images differ where the tables do, so the
+// renderer does not reuse one lens's remap for the other.
+TEST(MeshRenderer, ADifferentLensTableGivesADifferentImage) {
+  OffscreenContext ctx;
+  MeshRenderer renderer(ctx, slanted_world());
+  const CameraFrame barrel = renderer.render(camera(Lens::kBarrel), look_pose());
+  const CameraFrame pincushion = renderer.render(camera(Lens::kPincushion), look_pose());
+  const CameraFrame barrel_again = renderer.render(camera(Lens::kBarrel), look_pose());  // new table
+  EXPECT_NE(barrel.grey.pixels, pincushion.grey.pixels);
+  EXPECT_EQ(barrel.grey.pixels, barrel_again.grey.pixels);
+}
 
 TEST(MeshRenderer, PinholeDepthIsExactMetricZ) {
   OffscreenContext ctx;
   MeshRenderer renderer(ctx, slanted_world());
-  const PinholeCamera cam = camera(LensModel::kPinhole);
+  const PinholeCamera cam = camera(Lens::kNone);
   const CameraFrame f = renderer.render(cam, Eigen::Isometry3d::Identity());
   // The ray through pixel (u, v) hits z = 6 + 0.3 x at z = 6 / (1 - 0.3 (u - cx) / fx).
   double worst = 0.0;
@@ -121,7 +141,7 @@ TEST(MeshRenderer, PinholeDepthIsExactMetricZ) {
 TEST(MeshRenderer, BackgroundIsZeroAndPosesAreReusedDeterministically) {
   OffscreenContext ctx;
   MeshRenderer renderer(ctx, slanted_world());
-  const PinholeCamera cam = camera(LensModel::kRadtan);
+  const PinholeCamera cam = camera(Lens::kBarrel);
   Eigen::Isometry3d away = Eigen::Isometry3d::Identity();
   away.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const CameraFrame empty = renderer.render(cam, away);  // looking away from the plane
@@ -130,7 +150,7 @@ TEST(MeshRenderer, BackgroundIsZeroAndPosesAreReusedDeterministically) {
     ASSERT_EQ(empty.grey.pixels[i], 0);
   }
   const CameraFrame a = renderer.render(cam, look_pose());
-  renderer.render(camera(LensModel::kEquidistant), look_pose());
+  renderer.render(camera(Lens::kPincushion), look_pose());
   const CameraFrame b = renderer.render(cam, look_pose());
   EXPECT_EQ(a.grey.pixels, b.grey.pixels);
   EXPECT_EQ(a.depth.depth_m, b.depth.depth_m);
@@ -143,9 +163,12 @@ TEST(MeshRenderer, GreyOnlyRenderEqualsTheGreyOfTheFullRender) {
   MeshRenderer renderer(ctx, slanted_world());
   Image grey;
   for (int round = 0; round < 2; ++round)
-    for (LensModel lens : {LensModel::kRadtan, LensModel::kPinhole, LensModel::kEquidistant}) {
+    for (Lens lens : {Lens::kBarrel, Lens::kNone, Lens::kPincushion}) {
       PinholeCamera cam = camera(lens);
-      if (round == 1) cam.width = 640, cam.height = 480, cam.cx = 319.5, cam.cy = 239.5;
+      if (round == 1) {
+        cam.width = 640, cam.height = 480, cam.cx = 319.5, cam.cy = 239.5;
+        if (cam.lens) cam.lens = testing::warped_lens(cam, lens == Lens::kBarrel ? 0.12 : -0.06);
+      }
       const CameraFrame full = renderer.render(cam, look_pose());
       renderer.render_grey(cam, look_pose(), grey);
       ASSERT_EQ(grey.width, cam.width);
@@ -167,8 +190,11 @@ TEST(MeshRenderer, RejectsBadWorldsAndCameras) {
   w.meshes[0].texture = 3;
   EXPECT_THROW(MeshRenderer(ctx, w), RenderError);
   MeshRenderer ok(ctx, slanted_world());
-  PinholeCamera cam = camera(LensModel::kPinhole);
+  PinholeCamera cam = camera(Lens::kNone);
   cam.near_m = -1.0;
+  EXPECT_THROW(ok.render(cam, Eigen::Isometry3d::Identity()), RenderError);
+  cam = camera(Lens::kBarrel);
+  cam.width = 640;  // the table is 720 x 540
   EXPECT_THROW(ok.render(cam, Eigen::Isometry3d::Identity()), RenderError);
 }
 

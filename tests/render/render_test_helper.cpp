@@ -10,6 +10,7 @@
 #include "render/mesh_renderer.hpp"
 #include "render/png.hpp"
 #include "render/snapshot_renderer.hpp"
+#include "tests/render/test_lens.hpp"
 #include "tests/render/test_util.hpp"
 
 using namespace emvlio::render;
@@ -36,9 +37,8 @@ MeshWorld checker_world() {
 void write_mesh_frame(OffscreenContext& ctx, const std::string& path) {
   MeshRenderer renderer(ctx, checker_world());
   PinholeCamera cam;
-  cam.lens = LensModel::kEquidistant;
   cam.fx = cam.fy = 353.0;
-  cam.distortion = {-0.04217, -0.00413, 0.00179, -0.00063};
+  cam.lens = testing::warped_lens(cam, 0.1);  // through the lens remap
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // camera 1.5 m up, looking along +y
   T.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;
   T.translation() = Eigen::Vector3d(0.2, -4.0, 1.5);

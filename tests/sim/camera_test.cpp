@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "estimator/vision/camera_model.hpp"
 #include "sim/camera_synth.hpp"
 #include "sim/preview.hpp"
 #include "sim/scenario.hpp"
@@ -15,7 +16,8 @@ namespace emvlio::sim {
 namespace {
 
 // A 1 m marker (a black disc of radius 0.25 m with a white centre on mid grey) at `centre`,
-// facing -x (towards a camera looking along +x), in front of a large white wall.
+// facing -x (towards a camera looking along +x), in front of a white wall that fills even a
+// fisheye image (background would count as dark).
 World marker_world(const Eigen::Vector3d& centre) {
   World w;
   w.textures.push_back(make_texture(TextureKind::kMarker, 512, 1));
@@ -26,7 +28,7 @@ World marker_world(const Eigen::Vector3d& centre) {
   Mesh& wall = w.meshes.emplace_back();
   wall.texture = 1;
   const Eigen::Vector3d back = centre + Eigen::Vector3d(0.05, 0, 0);
-  MeshBuilder(wall, 1.0).quad(back - 40 * u - 40 * v, back + 40 * u - 40 * v, back + 40 * u + 40 * v, back - 40 * u + 40 * v);
+  MeshBuilder(wall, 1.0).quad(back - 400 * u - 400 * v, back + 400 * u - 400 * v, back + 400 * u + 400 * v, back - 400 * u + 400 * v);
   return w;
 }
 
@@ -51,23 +53,64 @@ Blob dark_blob(const render::Image& img) {
   return b;
 }
 
+// The simulator's radtan camera, EuRoC's (strong radtan) and Newer College's fisheye.
+std::vector<common::CameraParams> lenses() {
+  std::vector<common::CameraParams> out = {testing::default_rig().cameras[0]};
+  common::CameraParams& euroc = out.emplace_back();
+  euroc.id = "euroc";
+  euroc.intrinsics << 458.654, 457.296, 367.215, 248.375;
+  euroc.distortion << -0.28340811, 0.07395907, 0.00019359, 1.76187114e-05;
+  euroc.width = 752;
+  euroc.height = 480;
+  common::CameraParams& ncd = out.emplace_back();
+  ncd.id = "ncd_cam0";
+  ncd.model = common::CameraModel::kPinholeEquidistant;
+  ncd.intrinsics << 352.779, 354.609, 359.035, 260.546;
+  ncd.distortion << -0.04217, -0.00413, 0.00179, -0.00063;
+  return out;
+}
+
 TEST(SimCamera, ProjectedWorldPointLandsOnTheRenderedMarker) {
-  const auto rig = testing::default_rig();
-  const common::CameraParams& cam = rig.cameras[0];  // radtan with distortion
   // The camera looks along world +x from the origin; markers at several image positions,
   // including the distorted corners.
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
   T_world_cam.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  for (const Eigen::Vector3d& centre : {Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(6, -3.5, 2.5),
-                                       Eigen::Vector3d(7, 4.2, -3.0)}) {
-    const World world = marker_world(centre);
-    CameraSynthesizer synth(world, {cam});
-    const render::Image img = synth.render(0, T_world_cam).grey;
-    const Eigen::Vector2d expected = render::project(to_pinhole(cam), T_world_cam.inverse() * centre);
-    const Blob blob = dark_blob(img);
-    ASSERT_GT(blob.pixels, 200) << "marker not visible at " << centre.transpose();
-    EXPECT_LT((blob.centroid - expected).norm(), 0.5)
-        << "expected " << expected.transpose() << " rendered " << blob.centroid.transpose();
+  for (const common::CameraParams& cam : lenses()) {
+    const vision::CameraModel model(cam);
+    for (const Eigen::Vector3d& centre : {Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(6, -3.5, 2.5),
+                                         Eigen::Vector3d(7, 4.2, -3.0)}) {
+      const World world = marker_world(centre);
+      CameraSynthesizer synth(world, {cam});
+      const render::Image img = synth.render(0, T_world_cam).grey;
+      const vision::ProjectResult expected = model.project(T_world_cam.inverse() * centre);
+      ASSERT_TRUE(expected.valid);
+      const Blob blob = dark_blob(img);
+      ASSERT_GT(blob.pixels, 200) << cam.id << ": marker not visible at " << centre.transpose();
+      EXPECT_LT((blob.centroid - expected.pixel).norm(), 0.5)
+          << cam.id << ": expected " << expected.pixel.transpose() << " rendered "
+          << blob.centroid.transpose();
+    }
+  }
+}
+
+// The renderer's lens is the camera model's inverse: each table ray projects back onto its
+// pixel, the frame around the image included.
+TEST(SimCamera, LensTableRaysProjectOntoTheirPixels) {
+  for (const common::CameraParams& cam : lenses()) {
+    const vision::CameraModel model(cam);
+    const render::PinholeCamera pinhole = to_pinhole(cam);
+    ASSERT_NE(pinhole.lens, nullptr);
+    EXPECT_EQ(pinhole.fx, cam.intrinsics[0]);
+    EXPECT_EQ(pinhole.cy, cam.intrinsics[3]);
+    double worst = 0.0;
+    for (int v = -1; v <= cam.height; ++v)
+      for (int u = -1; u <= cam.width; ++u) {
+        const Eigen::Vector2d& ray = pinhole.lens->ray(u, v);
+        const vision::ProjectResult px = model.project({ray.x(), ray.y(), 1.0});
+        ASSERT_TRUE(px.valid) << cam.id << " " << u << " " << v;
+        worst = std::max(worst, (px.pixel - Eigen::Vector2d(u, v)).norm());
+      }
+    EXPECT_LT(worst, 1e-7) << cam.id;
   }
 }
 

@@ -12,6 +12,7 @@
 #include "render/mesh_renderer.hpp"
 #include "render/png.hpp"
 #include "render/snapshot_renderer.hpp"
+#include "sim/camera_synth.hpp"
 #include "tools/bench/bench_suites.hpp"
 
 namespace emvlio::tools {
@@ -106,12 +107,11 @@ render::MeshWorld bench_world() {
 
 void mesh_camera(benchmark::State& state) {
   render::MeshRenderer renderer(context(), bench_world());
-  render::PinholeCamera cam;  // the simulator's default front camera
-  cam.fx = cam.fy = 360.0;
-  cam.cx = 360.0;
-  cam.cy = 270.0;
-  cam.lens = state.range(0) != 0 ? render::LensModel::kRadtan : render::LensModel::kPinhole;
-  cam.distortion = {-0.05, 0.01, 0.0, 0.0};
+  common::CameraParams front;  // the simulator's default front camera
+  front.intrinsics << 360.0, 360.0, 360.0, 270.0;
+  front.distortion << -0.05, 0.01, 0.0, 0.0;
+  render::PinholeCamera cam = sim::to_pinhole(front);  // its radtan lens table
+  if (state.range(0) == 0) cam.lens = nullptr;         // or an ideal pinhole
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // looking along +x, z up
   T.translation() = Eigen::Vector3d(-80.0, 0.0, 1.5);
