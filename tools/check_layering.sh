@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Enforces the dependency rule of docs/ARCHITECTURE.md by grepping includes:
-#   estimator/  includes only estimator/ (and third-party headers)
+#   estimator/  includes only estimator/ (and third-party headers); vision/ and lidar/ are
+#               siblings: vision includes no lidar/, map/ or registration/, lidar no vision/
+#               (the camera models, estimator/vision/camera_model.*, include no OpenCV)
 #   render/     includes only render/
 #   sim/        may include estimator/ and render/, not server/ or tools/
 #   server/     anything but tools/
@@ -16,9 +18,14 @@ check() {  # folder, forbidden-include regex, description
   fi
 }
 check estimator 'render|sim|server|tools' 'render/, sim/, server/ or tools/'
+check estimator/vision 'estimator/lidar|estimator/map|estimator/registration' 'estimator/lidar/, map/ or registration/'
+check estimator/lidar 'estimator/vision' 'estimator/vision/'
 check render 'estimator|sim|server|tools' 'estimator/, sim/, server/ or tools/'
 check sim 'server|tools' 'server/ or tools/'
 check server 'tools' 'tools/'
+# The camera models are Eigen only (the visual front end may bring OpenCV into vision/ later).
+cv=$(grep -lE '#include *<opencv' estimator/vision/camera_model.* 2>/dev/null)
+if [[ -n "$cv" ]]; then echo "layering: OpenCV in the camera models:"; echo "$cv"; fail=1; fi
 gl=$(grep -rlE '#include *<(GL/osmesa|GL/gl|GL/glext)\.h>' --include='*.hpp' --include='*.h' estimator render sim server tools 2>/dev/null)
 if [[ -n "$gl" ]]; then echo "layering: GL headers in public headers:"; echo "$gl"; fail=1; fi
 if [[ $fail -eq 0 ]]; then echo "layering: ok"; fi
