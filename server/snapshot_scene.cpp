@@ -14,7 +14,7 @@ namespace emvlio::server {
 namespace {
 
 // Camera (x right, y down, z forward) in the body frame (x forward, y left, z up).
-Eigen::Isometry3d T_body_cam() {
+Eigen::Isometry3d T_imu_cam() {
   Eigen::Matrix3d R;
   R.col(0) = Eigen::Vector3d(0, -1, 0);  // cam x = -body y
   R.col(1) = Eigen::Vector3d(0, 0, -1);  // cam y = -body z
@@ -36,7 +36,7 @@ render::Scene scene_from_snapshot(const odometry::OdometrySnapshot& snapshot) {
   scene.trajectory.points.reserve(snapshot.trajectory.size());
   for (const auto& p : snapshot.trajectory) scene.trajectory.points.push_back(p.T_world_imu.translation());
   if (!snapshot.trajectory.empty()) scene.current_pose = snapshot.trajectory.back().T_world_imu;
-  const Eigen::Isometry3d T_bc = T_body_cam();
+  const Eigen::Isometry3d T_bc = T_imu_cam();
   for (const auto& k : snapshot.keyframes) scene.keyframes.push_back(k.T_world_imu * T_bc);
   return scene;
 }
