@@ -65,6 +65,7 @@ class KeyframeRebuildMaps : public ScanMatchMaps {
   const map::NearestNeighborMap& edge_map() const override { return *edges_; }
   const map::NearestNeighborMap& planar_map() const override { return *planar_; }
   std::size_t keyframes_in_local_map() const override { return in_local_map_; }
+  bool reads_keyframe_clouds() const override { return true; }
 
  private:
   std::unique_ptr<map::NearestNeighborMap> edges_, planar_;
@@ -112,6 +113,7 @@ class IncrementalMaps : public ScanMatchMaps {
 
   const map::NearestNeighborMap& edge_map() const override { return edges_.map(); }
   const map::NearestNeighborMap& planar_map() const override { return planar_.map(); }
+  bool reads_keyframe_clouds() const override { return false; }
 
  private:
   map::LocalMap edges_, planar_;
@@ -159,6 +161,10 @@ bool KeyframeMap::add_if_keyframe(common::Timestamp stamp, const Eigen::Isometry
   keyframes_.push_back({stamp, T, edges, planar});
   if (static_cast<int>(keyframes_.size()) > params_.max_keyframes) keyframes_.pop_front();
   maps_->add(keyframes_.back());
+  if (!maps_->reads_keyframe_clouds()) {  // ikd_tree: the points live in the map already
+    common::PointVector().swap(keyframes_.back().edges);
+    common::PointVector().swap(keyframes_.back().planar);
+  }
   return true;
 }
 

@@ -2,8 +2,8 @@
 // Keyframes and the local map that scan matching searches (two maps: edges and planar points).
 //
 // Keyframe selection (LIO-SAM saveFrame): a scan becomes a keyframe when it moved distance_m or
-// turned angle_rad from the last keyframe. Keyframe clouds are kept in the IMU frame with their
-// pose, at most max_keyframes of them (the oldest are dropped).
+// turned angle_rad from the last keyframe. At most max_keyframes are kept (the oldest are
+// dropped), with their clouds in the IMU frame when the map structure rebuilds from them.
 //
 // map_structure kd_tree (LIO-SAM, methods A-C): before every scan the maps are rebuilt from the
 // keyframes within surrounding_radius_m of the pose guess, transformed to the world frame
@@ -61,6 +61,9 @@ class ScanMatchMaps {
   virtual const map::NearestNeighborMap& planar_map() const = 0;
   // Keyframes used by the last prepare() (kd_tree), 0 otherwise.
   virtual std::size_t keyframes_in_local_map() const { return 0; }
+  // Whether prepare() and all_points() read the keyframes' clouds (kd_tree); if not, only
+  // the keyframes' poses are kept.
+  virtual bool reads_keyframe_clouds() const = 0;
 };
 
 class KeyframeMap {

@@ -63,6 +63,11 @@ TEST(KeyframeMap, IkdTreeInsertsEachKeyframeOnce) {
   EXPECT_EQ(km.planar_map().size(), 4u);
   km.prepare(pose(1.5, 0));
   EXPECT_EQ(km.planar_map().size(), 4u);
+  // The points live in the map: keyframes keep their poses only (bounded memory for hours).
+  ASSERT_EQ(km.keyframes().size(), 2u);
+  EXPECT_TRUE(km.keyframes().back().planar.empty());
+  EXPECT_TRUE(km.keyframes().back().edges.empty());
+  EXPECT_EQ(km.all_points().size(), 8u);
 }
 
 // A room (floor, four walls, a pillar) sampled on surfaces; the "scan" is the room seen from
