@@ -136,7 +136,8 @@ void keep_large_buffers_in_the_heap() {
 int run_sim(const Args& args) {
   SimArgs a;
   ArgParser p("sim", "Simulates a scenario (config/scenarios/NAME.yaml or a YAML file) for a rig and\n"
-                     "writes it with groundtruth.tum (IMU frame, 200 Hz) and the rig yaml: as a\n"
+                     "writes it with groundtruth.tum (the rig's ground-truth frame, T_imu_groundtruth;\n"
+                     "200 Hz) and the rig yaml: as a\n"
                      "sequence folder in --out, or as --out/NAME.bag (+ NAME.groundtruth.tum, rig.yaml).");
   p.option("--scenario", a.scenario, "scenario name or YAML file", "NAME|FILE")
       .option("--out", a.out, "output directory", "DIR")

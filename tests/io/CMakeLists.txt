@@ -2,7 +2,7 @@ emvlio_add_test(emvlio_io_config_tests
   SOURCES config_test.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_trajectory_tests
-  SOURCES trajectory_io_test.cpp
+  SOURCES trajectory_io_test.cpp linkage_test.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_point_cloud_tests
   SOURCES point_cloud_io_test.cpp
@@ -21,3 +21,9 @@ option(EMVLIO_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 if(EMVLIO_BUILD_FUZZERS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/fuzz ${PROJECT_BINARY_DIR}/tests/fuzz)
 endif()
+# emvlio_io links common only: no Ceres or PCL on the link line of a binary that uses it.
+add_test(NAME io.link_has_no_ceres_or_pcl
+  COMMAND ${CMAKE_COMMAND} -DTARGET=emvlio_io
+          -DLINK_TXT=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/emvlio_io_trajectory_tests.dir/link.txt
+          -P ${PROJECT_SOURCE_DIR}/tests/tools/no_heavy_link.cmake)
+set_tests_properties(io.link_has_no_ceres_or_pcl PROPERTIES LABELS unit)

@@ -17,3 +17,10 @@ add_test(NAME cli.serve_rejects_bad_config_key
           -P ${PROJECT_SOURCE_DIR}/tests/tools/expect_exit.cmake)
 set_tests_properties(cli.serve_refuses_public_bind_without_token cli.serve_rejects_bad_config_key
   PROPERTIES LABELS "unit;server")
+
+# `emvlio run` (the real binary) and a server job on the same bag and folder: same results.
+emvlio_add_test(server_cli_parity_test SOURCES cli_server_parity_test.cpp
+  LIBS emvlio_server_estimator PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  LABELS server integration TIMEOUT 900)
+target_compile_definitions(server_cli_parity_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(server_cli_parity_test emvlio)

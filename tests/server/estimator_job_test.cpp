@@ -3,30 +3,10 @@
 // byte-identical across two runs of the same input and config.
 #include <sstream>
 
-#include "server/estimator_job_runner.hpp"
-#include "server/snapshot_scene.hpp"
-#include "tests/server/test_support.hpp"
+#include "tests/server/estimator_server.hpp"
 
 namespace emvlio::server::testing {
 namespace {
-
-std::unique_ptr<ServerApp> start_estimator_server(const std::string& dir) {
-  ServerParams params = test_params(dir);
-  params.snapshot_period_s = 0.2;
-  ServerComponents c;
-  const std::string config_dir = std::string(EMVLIO_SOURCE_DIR) + "/config";
-  c.runner = std::make_unique<EstimatorJobRunner>(config_dir);
-  c.render_factory = make_snapshot_render_factory(params.render);
-  c.write_exports = [r = params.render](const odometry::OdometrySnapshot& s, const std::string& d) {
-    write_trajectory_exports(s, d);
-    write_mesh_exports(s, d, r);
-  };
-  c.default_config_dir = config_dir;
-  c.default_web_dir = std::string(EMVLIO_SOURCE_DIR) + "/web";
-  auto app = std::make_unique<ServerApp>(params, std::move(c));
-  app->start_background();
-  return app;
-}
 
 int count_pose_lines(const std::string& text) {
   int n = 0;
