@@ -33,6 +33,8 @@ int run_bench_server(const Args& args);  // tools/bench/bench_server.cpp
 
 int run_bench_lio(const Args& args);  // tools/bench/bench_lio.cpp
 
+int run_bench_soak(const Args& args);  // tools/bench/bench_soak.cpp
+
 const std::vector<BenchSuite>& bench_suites() {
   // Each issue adds its suite here.
   static const std::vector<BenchSuite> suites = {
@@ -40,6 +42,8 @@ const std::vector<BenchSuite>& bench_suites() {
        run_bench_lidar},
       {"lio", "the paper's LIO ablation A-D (Table III) on a scenario, with ATE and real-time factor",
        run_bench_lio},
+      {"soak", "an hour of a looping walk: snapshot build time and RSS stay flat",
+       run_bench_soak},
       {"server", "loopback load: 200 status/s + 5 snapshots/s during a job (p99, real-time factor)",
        run_bench_server},
       {"render", "snapshots 100k/1M points at 1280x720 (upload/draw/readback), PNG, mesh camera",

@@ -1,0 +1,112 @@
+// emvlio bench soak: a long run of a repeated walk (a looping scenario with its duration
+// raised), in this process as a server job runs it, to show that nothing grows with run
+// length: at fixed sensor-time checkpoints it builds a snapshot (Odometry::snapshot, what the
+// server publishes) and times it, and reads the process's resident memory. Prints the
+// checkpoints and the ratios between the window around --early and the last window.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "runner/run_config.hpp"
+#include "runner/run_input.hpp"
+#include "runner/run_loop.hpp"
+#include "tools/args.hpp"
+#include "tools/bench/bench_suites.hpp"
+#include "tools/commands.hpp"
+
+namespace emvlio::tools {
+namespace {
+
+double rss_mb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+struct Checkpoint {
+  double sensor_s = 0, snapshot_ms = 0, rss_mb = 0;
+  std::size_t map_points = 0, trajectory_poses = 0, keyframes = 0;
+};
+
+class SoakObserver : public runner::RunObserver {
+ public:
+  explicit SoakObserver(double every_s) : every_s_(every_s) {}
+  void on_scans(const std::vector<odometry::ScanReport>&, const odometry::Odometry& odo,
+                const runner::RunProgress& p) override {
+    if (p.sensor_time_s < next_s_) return;
+    next_s_ += every_s_;
+    Checkpoint c;
+    c.sensor_s = p.sensor_time_s;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto snap = odo.snapshot();
+    c.snapshot_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    c.rss_mb = rss_mb();
+    c.map_points = snap->map_points.size();
+    c.trajectory_poses = snap->trajectory.size();
+    c.keyframes = snap->keyframes.size();
+    checkpoints.push_back(c);
+    std::fprintf(stderr, "bench soak: t %7.0f s  snapshot %6.2f ms  RSS %7.1f MB  map %zu  poses %zu  health %s\n",
+                 c.sensor_s, c.snapshot_ms, c.rss_mb, c.map_points, c.trajectory_poses,
+                 odometry::health_name(p.health));
+  }
+  std::vector<Checkpoint> checkpoints;
+
+ private:
+  double every_s_;
+  double next_s_ = 0.0;
+};
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Median snapshot time and RSS over the checkpoints within [from, to] s.
+std::pair<double, double> window(const std::vector<Checkpoint>& cs, double from, double to) {
+  std::vector<double> ms, rss;
+  for (const auto& c : cs)
+    if (c.sensor_s >= from && c.sensor_s <= to) ms.push_back(c.snapshot_ms), rss.push_back(c.rss_mb);
+  return {median_of(ms), median_of(rss)};
+}
+
+}  // namespace
+
+int run_bench_soak(const Args& args) {
+  std::string scenario = "quad_medium", rig = default_config_dir() + "/rigs/sim_default.yaml";
+  double duration_s = 3600.0, every_s = 10.0, early_s = 100.0;
+  std::vector<std::string> sets;
+  ArgParser p("bench soak", "A long LIO run of a looping scenario: snapshot build time and RSS over time.");
+  p.option("--scenario", scenario, "simulator scenario (a closed-loop walk repeats)", "NAME")
+      .option("--duration", duration_s, "sensor seconds to run")
+      .option("--every", every_s, "seconds of sensor time between checkpoints")
+      .option("--early", early_s, "the early checkpoint compared with the end [s]")
+      .option("--rig", rig, "sensor rig YAML", "FILE")
+      .repeated("--set", sets, "override a config key (rig keys as rig.a.b=v)", "KEY=VALUE");
+  if (!p.parse(args)) return 0;
+  const runner::RunConfig cfg = runner::load_run_config(default_config_dir() + "/estimator.yaml", rig, sets);
+  runner::InputSpec spec;
+  spec.input = scenario;
+  spec.cameras = "none";
+  spec.scenario_overrides = {{"duration_s", std::to_string(duration_s)}};
+  runner::OpenedInput in = runner::open_input(spec, cfg);
+  SoakObserver observer(every_s);
+  const runner::RunResult r = runner::run_estimator(*in.source, cfg.estimator, {}, &observer, in.span);
+  const auto early = window(observer.checkpoints, early_s - 4 * every_s, early_s + 4 * every_s);
+  const auto late = window(observer.checkpoints, r.data_duration_s - 8 * every_s, r.data_duration_s + every_s);
+  std::printf("\nsoak on %s, %.0f s of data, %lld scans, final health %s, CPU real-time factor %.2f\n",
+              scenario.c_str(), r.data_duration_s, static_cast<long long>(r.counters.scans_processed),
+              odometry::health_name(r.final_health), r.cpu_real_time_factor);
+  std::printf("| window | snapshot build ms (median) | RSS MB (median) |\n|---|---|---|\n");
+  std::printf("| around %.0f s | %.2f | %.1f |\n", early_s, early.first, early.second);
+  std::printf("| last %.0f s | %.2f | %.1f |\n", 8 * every_s, late.first, late.second);
+  std::printf("| ratio last/early | %.2f | %.3f |\n", early.first > 0 ? late.first / early.first : 0.0,
+              early.second > 0 ? late.second / early.second : 0.0);
+  return 0;
+}
+
+}  // namespace emvlio::tools
