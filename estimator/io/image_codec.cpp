@@ -39,8 +39,18 @@ RawFormat raw_format(const std::string& e) {
 
 }  // namespace
 
-GreyImage decode_grey(const std::uint8_t* data, std::size_t size) {
+GreyImage decode_grey(const std::uint8_t* data, std::size_t size, std::uint64_t max_pixels) {
   if (size == 0) throw std::runtime_error("empty compressed image");
+  ImageSize stated;
+  try {
+    stated = stated_image_size(data, size);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("compressed image does not decode: ") + e.what());
+  }
+  if (std::uint64_t{stated.width} * stated.height > max_pixels)
+    throw std::runtime_error("compressed image states " + std::to_string(stated.width) + "x" +
+                             std::to_string(stated.height) + " pixels, more than the cap of " +
+                             std::to_string(max_pixels));
   const cv::Mat buf(1, static_cast<int>(size), CV_8UC1, const_cast<std::uint8_t*>(data));
   cv::Mat img;
   try {

@@ -13,9 +13,18 @@ struct GreyImage {
   std::vector<std::uint8_t> pixels;  // row-major, no padding
 };
 
+// The width and height a PNG (IHDR) or JPEG (SOFn marker) states, read without decoding;
+// throws std::runtime_error when the bytes are neither.
+struct ImageSize {
+  std::uint32_t width = 0, height = 0;
+};
+ImageSize stated_image_size(const std::uint8_t* data, std::size_t size);
+
 // PNG or JPEG (any channel count, 8 or 16 bit) -> grey. Throws std::runtime_error when the
-// bytes are not a decodable image.
-GreyImage decode_grey(const std::uint8_t* data, std::size_t size);
+// bytes are not a decodable image, or when the stated width x height exceeds max_pixels
+// (checked before the decoder allocates it).
+GreyImage decode_grey(const std::uint8_t* data, std::size_t size,
+                      std::uint64_t max_pixels = std::uint64_t{1} << 26);
 
 // Lossless 8-bit grey PNG (deterministic: same pixels, same bytes).
 std::vector<std::uint8_t> encode_png(const GreyImage& image);

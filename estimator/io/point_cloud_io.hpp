@@ -33,6 +33,11 @@ struct PointCloudReadOptions {
   double time_scale_to_ns = 1.0;  // file unit -> ns (1 for Ouster's uint32 ns, 1e9 for s)
   std::string field_ring = "ring";
   bool drop_non_finite = true;
+  // Caps on what a file states, checked before anything of that size is allocated (a
+  // 100-byte PCD can claim gigabytes, issue #22): points (PCD POINTS, PLY vertex count) and
+  // bytes of decoded point data (PCD POINTS x point size, binary_compressed raw size).
+  std::uint64_t max_points = 100'000'000;
+  std::uint64_t max_data_bytes = std::uint64_t{1} << 30;
 };
 
 enum class PcdFormat { kAscii, kBinary, kBinaryCompressed };

@@ -57,8 +57,25 @@ ScalarType parse_type(char t, std::uint64_t size, const std::string& src, int li
                       " is not supported (F 4/8, I or U 1/2/4/8)");
 }
 
+// Before any allocation: POINTS within the caps, and binary data within the bytes left (ascii
+// rows take at least two bytes per point, "0\n").
+void check_caps(const PcdHeader& h, std::size_t left, const PointCloudReadOptions& o,
+                const std::string& src) {
+  if (h.points > o.max_points)
+    fail(src, h.data_line, "POINTS " + std::to_string(h.points) + " exceeds the cap of " +
+                               std::to_string(o.max_points) + " points");
+  if (h.points * h.point_size > o.max_data_bytes)
+    fail(src, h.data_line, "POINTS " + std::to_string(h.points) + " x " +
+                               std::to_string(h.point_size) + " bytes exceeds the cap of " +
+                               std::to_string(o.max_data_bytes) + " bytes");
+  if (h.data == "ascii" && h.points > (left + 1) / 2)  // + 1: the last line may lack its end
+    fail(src, h.data_line, "truncated: POINTS " + std::to_string(h.points) + " cannot fit in the " +
+                               std::to_string(left) + " bytes after the header");
+}
+
 // Reads the header lines up to DATA and checks they agree with each other.
-PcdHeader parse_header(std::string_view bytes, const std::string& src) {
+PcdHeader parse_header(std::string_view bytes, const std::string& src,
+                       const PointCloudReadOptions& o) {
   PcdHeader h;
   std::vector<std::string_view> sizes, types, counts;
   int fields_line = 0, size_line = 0, type_line = 0, count_line = 0, line_no = 0;
@@ -122,8 +139,7 @@ PcdHeader parse_header(std::string_view bytes, const std::string& src) {
   if (h.points != h.width * h.height)
     fail(src, h.data_line, "POINTS " + std::to_string(h.points) + " != WIDTH x HEIGHT " +
                                std::to_string(h.width * h.height));
-  if (h.points > (std::uint64_t{1} << 40) / (h.point_size + 1))
-    fail(src, h.data_line, "POINTS " + std::to_string(h.points) + " is implausibly large");
+  check_caps(h, bytes.size() - h.data_start, o, src);
   return h;
 }
 
@@ -219,7 +235,7 @@ std::uint32_t load_u32(const char* p) {
 
 PointCloudData parse_pcd(std::string_view bytes, const std::string& src,
                          const PointCloudReadOptions& o) {
-  const PcdHeader h = parse_header(bytes, src);
+  const PcdHeader h = parse_header(bytes, src, o);
   if (h.data == "ascii") return parse_ascii(bytes, h, o, src);
   const std::size_t raw_size = h.points * h.point_size;
   const std::size_t avail = bytes.size() - h.data_start;

@@ -121,6 +121,30 @@ PlyHeader parse_header(std::string_view bytes, const std::string& src) {
   fail(src, n, "no end_header: truncated header");
 }
 
+// Before any allocation: the vertex count within the cap, and every element count within
+// the bytes after the header at the fewest bytes an element can take (binary: its scalars and
+// list counts; ascii: a value and a line end).
+void check_counts(const PlyHeader& h, std::size_t left, const PointCloudReadOptions& o,
+                  const std::string& src) {
+  for (const auto& el : h.elements) {
+    if (el.name == "vertex" && el.count > o.max_points)
+      fail(src, el.line, "element vertex " + std::to_string(el.count) + " exceeds the cap of " +
+                             std::to_string(o.max_points) + " points");
+    if (el.props.empty()) continue;
+    std::size_t min_bytes = 2;
+    if (h.encoding != Encoding::kAscii) {
+      min_bytes = 0;
+      for (const auto& p : el.props)
+        min_bytes += static_cast<std::size_t>(p.is_list ? p.count_type.size : p.type.size);
+    }
+    // + 1: the last ascii line may lack its line end
+    if (el.count > (left + (h.encoding == Encoding::kAscii ? 1 : 0)) / min_bytes)
+      fail(src, el.line, "truncated: element " + el.name + " " + std::to_string(el.count) +
+                             " cannot fit in the " + std::to_string(left) +
+                             " bytes after the header");
+  }
+}
+
 // Skips one binary element (records with list properties have variable length).
 std::size_t skip_binary(std::string_view bytes, std::size_t pos, const PlyElement& el,
                         bool big, const std::string& src) {
@@ -212,6 +236,7 @@ PointCloudData read_ascii_vertices(std::string_view bytes, std::size_t pos, int 
 PointCloudData parse_ply(std::string_view bytes, const std::string& src,
                          const PointCloudReadOptions& o) {
   const PlyHeader h = parse_header(bytes, src);
+  check_counts(h, bytes.size() - h.data_start, o, src);
   const auto vit = std::find_if(h.elements.begin(), h.elements.end(),
                                 [](const PlyElement& e) { return e.name == "vertex"; });
   if (vit == h.elements.end()) fail(src, 0, "no 'vertex' element");

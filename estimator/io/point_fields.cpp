@@ -226,6 +226,12 @@ bool parse_number(std::string_view w, double& value) {
 // len + 2 bytes are copied from there (possibly overlapping the bytes being written).
 std::vector<std::uint8_t> lzf_decompress(const std::uint8_t* in, std::size_t in_size,
                                          std::size_t expected_size) {
+  // The densest LZF is a 3-byte back-reference expanding to 264 bytes: a stated size beyond
+  // 88 x the input cannot be right, and is refused before it is reserved.
+  if (expected_size / 88 > in_size)
+    throw std::runtime_error("a raw size of " + std::to_string(expected_size) +
+                             " bytes cannot come from " + std::to_string(in_size) +
+                             " LZF bytes");
   std::vector<std::uint8_t> out;
   out.reserve(expected_size);
   std::size_t ip = 0;
