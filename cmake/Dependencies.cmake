@@ -31,7 +31,9 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # rosbag_storage: Debian's pkg-config file is broken, so assemble an imported target by hand.
 find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h)
-set(_emvlio_ros_libs rosbag_storage rostime roscpp_serialization cpp_common console_bridge)
+# roslz4 and bz2: the bag check (estimator/io/bag_validate.cpp) decompresses chunks itself.
+set(_emvlio_ros_libs rosbag_storage rostime roscpp_serialization cpp_common console_bridge
+  roslz4 bz2)
 set(ROSBAG_LIBRARIES "")
 foreach(lib ${_emvlio_ros_libs})
   find_library(ROSLIB_${lib} ${lib} REQUIRED)

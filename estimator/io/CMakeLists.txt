@@ -2,7 +2,8 @@ emvlio_add_library(emvlio_io
   SOURCES config.cpp config_writer.cpp run_config.cpp atomic_file.cpp sequence_source.cpp
     point_fields.cpp point_cloud_io.cpp point_cloud_pcd.cpp point_cloud_ply.cpp
     image_codec.cpp stream_checker.cpp folder_writer.cpp folder_reader.cpp
-    ros_bag.cpp pointcloud2_codec.cpp bag_writer.cpp bag_reader.cpp image_header.cpp
+    ros_bag.cpp pointcloud2_codec.cpp bag_writer.cpp bag_reader.cpp
+    bag_records.cpp bag_validate.cpp ros_message_layout.cpp image_header.cpp
   PUBLIC emvlio_common emvlio_odometry
   PRIVATE yaml-cpp emvlio_rosbag opencv_imgcodecs opencv_imgproc opencv_core)
 # Trajectory files and evo-exact evaluation (eval developer).

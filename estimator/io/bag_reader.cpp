@@ -20,10 +20,16 @@ struct TopicRole {
   std::string key;          // the rig key naming the topic, for messages
 };
 
+bag::Limits limits(const BagReadOptions& o) {
+  bag::Limits l;
+  l.max_chunk_bytes = o.max_chunk_bytes;
+  return l;
+}
+
 class BagSource : public SequenceSource {
  public:
   BagSource(const std::string& path, const common::RigParams& rig, const BagReadOptions& o)
-      : rig_(rig), options_(o), bag_(path) {
+      : rig_(rig), options_(o), bag_(path, limits(o)) {
     if (o.reorder_window_ns < 0 || o.max_buffered < 1)
       throw std::invalid_argument("BagReadOptions: reorder_window_ns >= 0, max_buffered >= 1");
     add_role(rig_.imu.topic, {0, {"sensor_msgs/Imu", ""}, "imu.topic"});
@@ -164,7 +170,7 @@ class BagSource : public SequenceSource {
       stamp = raw->header.stamp;
     } else {
       const auto& c = std::get<ros::CompressedImage>(msg);
-      g = decode_grey(c.data.data(), c.data.size());
+      g = decode_grey(c.data.data(), c.data.size(), options_.max_image_pixels);
       stamp = c.header.stamp;
     }
     if (g.width != cam.width || g.height != cam.height)

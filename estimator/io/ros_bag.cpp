@@ -156,7 +156,23 @@ struct BagReader::Impl {
   rosbag::View::iterator it;
 };
 
-BagReader::BagReader(const std::string& path) : path_(path), impl_(std::make_unique<Impl>()) {
+const std::vector<bag::CheckedType>& checked_types() {
+  static const std::vector<bag::CheckedType> types = {
+      {::ros::message_traits::datatype<sensor_msgs::Imu>(),
+       ::ros::message_traits::md5sum<sensor_msgs::Imu>(), bag::Layout::kImu},
+      {::ros::message_traits::datatype<sensor_msgs::PointCloud2>(),
+       ::ros::message_traits::md5sum<sensor_msgs::PointCloud2>(), bag::Layout::kPointCloud2},
+      {::ros::message_traits::datatype<sensor_msgs::Image>(),
+       ::ros::message_traits::md5sum<sensor_msgs::Image>(), bag::Layout::kImage},
+      {::ros::message_traits::datatype<sensor_msgs::CompressedImage>(),
+       ::ros::message_traits::md5sum<sensor_msgs::CompressedImage>(),
+       bag::Layout::kCompressedImage}};
+  return types;
+}
+
+BagReader::BagReader(const std::string& path, const bag::Limits& limits)
+    : path_(path), impl_(std::make_unique<Impl>()) {
+  bag::validate_bag(path, checked_types(), limits);
   try {
     impl_->bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "estimator/common/time.hpp"
+#include "estimator/io/bag_format.hpp"
 
 namespace emvlio::io::ros {
 
@@ -77,11 +78,16 @@ struct TopicInfo {
   std::int64_t messages = 0;
 };
 
+// The layouts bag::validate_bag walks: the four types above with the definitions (md5sum)
+// we instantiate.
+const std::vector<bag::CheckedType>& checked_types();
+
 // A bag open for reading. Every method throws std::runtime_error naming the file on a
-// truncated, unindexed or corrupt bag.
+// truncated, unindexed or corrupt bag. The whole file is checked (bag::validate_bag) before
+// rosbag reads any of it, since rosbag trusts its lengths and offsets.
 class BagReader {
  public:
-  explicit BagReader(const std::string& path);
+  explicit BagReader(const std::string& path, const bag::Limits& limits = {});
   ~BagReader();
   BagReader(const BagReader&) = delete;
   BagReader& operator=(const BagReader&) = delete;

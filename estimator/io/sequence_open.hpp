@@ -1,5 +1,6 @@
 #pragma once
 // Opening a recorded sequence: a ROS1 bag (path ending in ".bag") or a sequence folder.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +18,10 @@ struct BagReadOptions {
   common::Duration reorder_window_ns = 500'000'000;
   // Upper bound on measurements held at once (the read-ahead is bounded by both).
   int max_buffered = 4096;
+  // Caps on sizes stated in the file, checked before anything of that size is allocated
+  // (issue #22): a bag chunk (uncompressed) and a compressed image's width x height.
+  std::uint64_t max_chunk_bytes = std::uint64_t{512} << 20;
+  std::uint64_t max_image_pixels = std::uint64_t{1} << 26;
 };
 
 // The rig's topics (bag) or its streams (folder) are read; a missing one is an error naming

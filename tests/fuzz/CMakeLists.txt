@@ -11,7 +11,8 @@ add_library(emvlio_io_fuzzcore STATIC
   ${_io}/point_cloud_ply.cpp ${_io}/atomic_file.cpp ${_io}/pointcloud2_codec.cpp
   ${_io}/image_codec.cpp ${_io}/stream_checker.cpp ${_io}/sequence_source.cpp
   ${_io}/ros_bag.cpp ${_io}/bag_reader.cpp ${_io}/bag_writer.cpp ${_io}/trajectory_io.cpp
-  ${_io}/image_header.cpp)
+  ${_io}/image_header.cpp ${_io}/bag_records.cpp ${_io}/bag_validate.cpp
+  ${_io}/ros_message_layout.cpp)
 target_include_directories(emvlio_io_fuzzcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(emvlio_io_fuzzcore
   PUBLIC emvlio_common

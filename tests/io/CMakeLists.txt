@@ -20,7 +20,7 @@ emvlio_add_test(emvlio_io_evaluation_cli_tests
 target_compile_definitions(emvlio_io_evaluation_cli_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
 add_dependencies(emvlio_io_evaluation_cli_tests emvlio)
 emvlio_add_test(emvlio_io_bag_tests
-  SOURCES bag_reader_test.cpp
+  SOURCES bag_reader_test.cpp bag_validate_test.cpp
   LIBS emvlio_io opencv_imgcodecs opencv_core)
 emvlio_add_test(emvlio_io_folder_tests
   SOURCES folder_reader_test.cpp
