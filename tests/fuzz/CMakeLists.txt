@@ -19,7 +19,7 @@ target_link_libraries(emvlio_io_fuzzcore
   PRIVATE emvlio_warnings emvlio_rosbag opencv_imgcodecs opencv_imgproc opencv_core)
 target_compile_options(emvlio_io_fuzzcore PRIVATE -fsanitize=fuzzer-no-link,address)
 foreach(target fuzz_point_cloud fuzz_pointcloud2 fuzz_bag)
-  add_executable(${target} ${target}.cpp)
+  add_executable(${target} ${target}.cpp fuzz_inputs.cpp)
   target_link_libraries(${target} PRIVATE emvlio_io_fuzzcore emvlio_warnings)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address)

@@ -30,3 +30,13 @@ option(EMVLIO_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 if(EMVLIO_BUILD_FUZZERS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/fuzz ${PROJECT_BINARY_DIR}/tests/fuzz)
 endif()
+# The fuzz findings of issue #22 replayed through the fuzz targets' bodies, and the bags
+# through `emvlio run` (a separate executable, so a sanitizer build of the first needs no emvlio).
+emvlio_add_test(emvlio_io_fuzz_regression_tests
+  SOURCES fuzz_regression_test.cpp ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_inputs.cpp
+  LIBS emvlio_io)
+emvlio_add_test(emvlio_io_fuzz_regression_cli_tests
+  SOURCES fuzz_regression_cli_test.cpp
+  LIBS emvlio_io)
+target_compile_definitions(emvlio_io_fuzz_regression_cli_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(emvlio_io_fuzz_regression_cli_tests emvlio)

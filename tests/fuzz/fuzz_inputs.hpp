@@ -1,0 +1,33 @@
+#pragma once
+// The bodies of the libFuzzer targets, shared with the regression test that replays the
+// inputs fuzzing found (tests/io/fuzz_regression_test.cpp) so both go through the same entry
+// points. Bad input is a std::runtime_error and gives kRejected; anything that parses must
+// also write and read back equal, else RoundTripFailure (not a runtime_error, so nothing
+// mistakes it for bad input). Anything else escaping is a finding too.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace emvlio::fuzz {
+
+enum class Outcome { kParsed, kRejected };
+
+struct RoundTripFailure : std::logic_error {
+  using std::logic_error::logic_error;
+};
+
+struct Result {
+  Outcome outcome = Outcome::kRejected;
+  std::string error;  // the rejection's message
+};
+
+// An input starting with "#ROSBAG" is the bag; any other is a list of (uint16 position, byte)
+// edits to a small valid bag from our own writer. The bag is written to scratch_dir.
+Result bag_input(const std::uint8_t* data, std::size_t size, const std::string& scratch_dir);
+// The first byte picks the parser (bit 0: PLY, else PCD) and options; the rest is the file.
+Result point_cloud_input(const std::uint8_t* data, std::size_t size);
+// A sensor_msgs/PointCloud2 built from the bytes (see fuzz_pointcloud2.cpp), decoded.
+Result pointcloud2_input(const std::uint8_t* data, std::size_t size);
+
+}  // namespace emvlio::fuzz
