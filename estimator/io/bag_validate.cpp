@@ -273,15 +273,15 @@ class Validator {
     std::map<std::uint64_t, std::pair<std::uint8_t, std::uint32_t>> out;
     for (std::uint64_t at = 0; at < raw.size();) {
       const Record r = read_record(src, at, limits_);
+      if (r.op != kConnection && r.op != kMessageData)
+        fail(at, "op " + std::to_string(r.op) + " inside a chunk (only message data and "
+                                                 "connection records belong there)");
       const std::uint32_t conn = u32_field(r, "conn");
       if (r.op == kConnection) {
         (void)connection(r, src);
-      } else if (r.op == kMessageData) {
+      } else {
         (void)u64_field(r, "time");
         check_message(r, raw, conn);
-      } else {
-        fail(at, "op " + std::to_string(r.op) + " inside a chunk (only message data and "
-                                                 "connection records belong there)");
       }
       out[at] = {r.op, conn};
       at = r.end();

@@ -3,7 +3,6 @@
 // before rosbag reads anything. And check_layout on hand-serialized messages.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -13,6 +12,7 @@
 
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/bag_format.hpp"
+#include "estimator/io/config.hpp"
 #include "estimator/io/ros_bag.hpp"
 #include "estimator/io/sequence_open.hpp"
 #include "sequence_fixtures.hpp"
@@ -126,13 +126,14 @@ TEST(BagValidate, WhatRosbagReadsTooNamesTheBagThroughOpenBag) {
 }
 
 // The cost quoted in docs/FORMATS.md: validating against decoding the largest bag the tests
-// write (EMVLIO_COST_BAG, else the round-trip test's). Timing, so not in the default run:
-//   tests/emvlio_io_bag_tests --gtest_also_run_disabled_tests --gtest_filter='*Cost*'
+// write (SequenceRoundTrip.NewerCollegeLayoutBag's). Timing, so not in the default run:
+//   tests/emvlio_io_sequence_tests && tests/emvlio_io_bag_tests \
+//     --gtest_also_run_disabled_tests --gtest_filter='*Cost*'
 TEST(BagValidate, DISABLED_CostAgainstDecodingTheLargestTestBag) {
-  const char* env = std::getenv("EMVLIO_COST_BAG");
-  const std::string bag = env ? env : std::string(EMVLIO_TEST_OUTPUT_DIR) + "/io_sequence/rt.bag";
+  const std::string bag = std::string(EMVLIO_TEST_OUTPUT_DIR) + "/io_sequence/ncd.bag";
   if (!std::filesystem::exists(bag)) GTEST_SKIP() << "run the sequence tests first: " << bag;
-  const auto rig = small_rig();
+  const auto rig = load_params_file<common::RigParams>(std::string(EMVLIO_SOURCE_DIR) +
+                                                       "/config/rigs/ncd_multi.yaml");
   auto seconds = [](auto&& f, int reps) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < reps; ++i) f();

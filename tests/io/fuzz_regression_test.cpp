@@ -62,6 +62,7 @@ TEST(FuzzRegression, BagInputsAreRejectedWithTheFileAndWhatIsWrong) {
     SCOPED_TRACE(p.string());
     const std::string bytes = io::read_file(p.string());
     const fuzz::Result r = fuzz::bag_input(bytes_of(bytes), bytes.size(), dir);
+    RecordProperty(p.filename().string(), r.error);  // in --gtest_output=xml, for the docs
     EXPECT_EQ(r.outcome, fuzz::Outcome::kRejected);
     EXPECT_NE(r.error.find(dir + "/emvlio_fuzz_"), std::string::npos) << r.error;
     EXPECT_NE(r.error.find("byte"), std::string::npos) << "no record offset: " << r.error;
@@ -76,6 +77,7 @@ TEST(FuzzRegression, PointCloudInputsAreRejected) {
     SCOPED_TRACE(p.string());
     const std::string bytes = io::read_file(p.string());
     const fuzz::Result r = fuzz::point_cloud_input(bytes_of(bytes), bytes.size());
+    RecordProperty(p.filename().string(), r.error);  // in --gtest_output=xml, for the docs
     EXPECT_EQ(r.outcome, fuzz::Outcome::kRejected);
     EXPECT_NE(r.error.find("fuzz.pcd"), std::string::npos) << r.error;
   }
