@@ -24,7 +24,9 @@ using namespace testing;
 
 // Three IMU messages with frame_id "imu_link_frame", in one uncompressed chunk.
 std::string small_bag() {
-  const std::string path = scratch_dir("validate_small") + ".bag";
+  // One file per test: CTest runs the tests of this file as parallel processes.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string path = scratch_dir("validate_small_" + test) + ".bag";
   ros::BagWriter w(path);
   for (int i = 0; i < 3; ++i) {
     ros::Imu m;
