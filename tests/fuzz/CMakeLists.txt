@@ -10,14 +10,16 @@ add_library(emvlio_io_fuzzcore STATIC
   ${_io}/point_fields.cpp ${_io}/point_cloud_io.cpp ${_io}/point_cloud_pcd.cpp
   ${_io}/point_cloud_ply.cpp ${_io}/atomic_file.cpp ${_io}/pointcloud2_codec.cpp
   ${_io}/image_codec.cpp ${_io}/stream_checker.cpp ${_io}/sequence_source.cpp
-  ${_io}/ros_bag.cpp ${_io}/bag_reader.cpp ${_io}/bag_writer.cpp ${_io}/trajectory_io.cpp)
+  ${_io}/ros_bag.cpp ${_io}/bag_reader.cpp ${_io}/bag_writer.cpp ${_io}/trajectory_io.cpp
+  ${_io}/image_header.cpp ${_io}/bag_records.cpp ${_io}/bag_validate.cpp
+  ${_io}/ros_message_layout.cpp)
 target_include_directories(emvlio_io_fuzzcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(emvlio_io_fuzzcore
   PUBLIC emvlio_common
   PRIVATE emvlio_warnings emvlio_rosbag opencv_imgcodecs opencv_imgproc opencv_core)
 target_compile_options(emvlio_io_fuzzcore PRIVATE -fsanitize=fuzzer-no-link,address)
 foreach(target fuzz_point_cloud fuzz_pointcloud2 fuzz_bag)
-  add_executable(${target} ${target}.cpp)
+  add_executable(${target} ${target}.cpp fuzz_inputs.cpp)
   target_link_libraries(${target} PRIVATE emvlio_io_fuzzcore emvlio_warnings)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address)

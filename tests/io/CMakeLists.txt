@@ -5,13 +5,13 @@ emvlio_add_test(emvlio_io_trajectory_tests
   SOURCES trajectory_io_test.cpp linkage_test.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_point_cloud_tests
-  SOURCES point_cloud_io_test.cpp
-  LIBS emvlio_io)
+  SOURCES point_cloud_io_test.cpp size_caps_test.cpp
+  LIBS emvlio_io opencv_imgcodecs opencv_core)
 emvlio_add_test(emvlio_io_sequence_tests
   SOURCES sequence_roundtrip_test.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_bag_tests
-  SOURCES bag_reader_test.cpp
+  SOURCES bag_reader_test.cpp bag_validate_test.cpp
   LIBS emvlio_io opencv_imgcodecs opencv_core)
 emvlio_add_test(emvlio_io_folder_tests
   SOURCES folder_reader_test.cpp
@@ -27,3 +27,13 @@ add_test(NAME io.link_has_no_ceres_or_pcl
           -DLINK_TXT=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/emvlio_io_trajectory_tests.dir/link.txt
           -P ${PROJECT_SOURCE_DIR}/tests/tools/no_heavy_link.cmake)
 set_tests_properties(io.link_has_no_ceres_or_pcl PROPERTIES LABELS unit)
+# The fuzz findings of issue #22 replayed through the fuzz targets' bodies, and the bags
+# through `emvlio run` (a separate executable, so a sanitizer build of the first needs no emvlio).
+emvlio_add_test(emvlio_io_fuzz_regression_tests
+  SOURCES fuzz_regression_test.cpp ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_inputs.cpp
+  LIBS emvlio_io)
+emvlio_add_test(emvlio_io_fuzz_regression_cli_tests
+  SOURCES fuzz_regression_cli_test.cpp
+  LIBS emvlio_io)
+target_compile_definitions(emvlio_io_fuzz_regression_cli_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(emvlio_io_fuzz_regression_cli_tests emvlio)
