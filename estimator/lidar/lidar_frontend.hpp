@@ -42,8 +42,6 @@ class LidarFrontend {
   FrontendResult process(const common::LidarScan& scan, const PoseFunction& T_world_imu,
                          FeatureCloud& out);
 
-  const RangeImage& range_image() const { return image_; }
-  const NoiseRemoval& noise_removal() const { return noise_; }
   // The deskewed scan of the last process() (LiDAR frame at the scan end).
   const common::LidarScan& deskewed() const { return deskewed_; }
 

@@ -41,7 +41,6 @@ class Odometry {
   Health health() const { return health_; }
   // Why the estimator gave up ("" unless health() is failed).
   const std::string& failure() const { return failure_; }
-  const common::NavState& state() const { return state_; }
   const StageStats& stage_stats() const { return record_.stage_stats(); }
   const OdometryCounters& counters() const { return record_.counters(); }
   // CPU time [ms] of the maps' own threads so far (the ikd-Tree's rebuild worker).

@@ -129,7 +129,7 @@ TEST(BagValidate, WhatRosbagReadsTooNamesTheBagThroughOpenBag) {
 
 // The cost quoted in docs/FORMATS.md: validating against decoding the largest bag the tests
 // write (SequenceRoundTrip.NewerCollegeLayoutBag's). Timing, so not in the default run:
-//   tests/emvlio_io_sequence_tests && tests/emvlio_io_bag_tests \
+//   tests/emvlio_io_sequence_tests && tests/emvlio_io_bag_tests
 //     --gtest_also_run_disabled_tests --gtest_filter='*Cost*'
 TEST(BagValidate, DISABLED_CostAgainstDecodingTheLargestTestBag) {
   const std::string bag = std::string(EMVLIO_TEST_OUTPUT_DIR) + "/io_sequence/ncd.bag";
