@@ -24,3 +24,7 @@ emvlio_add_test(server_cli_parity_test SOURCES cli_server_parity_test.cpp
   LABELS server integration TIMEOUT 900)
 target_compile_definitions(server_cli_parity_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
 add_dependencies(server_cli_parity_test emvlio)
+
+# The fuzz findings' bags as server jobs: failed jobs with a message, a server that stays up.
+emvlio_add_test(server_fuzz_regression_job_test SOURCES fuzz_regression_job_test.cpp
+  LIBS emvlio_server_estimator PkgConfig::HTTPLIB LABELS server TIMEOUT 600)
