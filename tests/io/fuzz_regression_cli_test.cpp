@@ -12,6 +12,7 @@
 #include "estimator/common/rig.hpp"
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
+#include "tests/support/fuzz_rig.hpp"
 
 namespace emvlio {
 namespace {
@@ -20,18 +21,9 @@ namespace fs = std::filesystem;
 
 const std::string kDir = std::string(EMVLIO_SOURCE_DIR) + "/../shared/data/fuzz_regressions";
 
-// A rig whose topics are the fuzz bag's (/imu, /points, one 8x6 camera on /cam0/compressed).
+// A rig whose topics are the fuzz bag's, as a file.
 std::string fuzz_rig_yaml(const std::string& dir) {
-  auto rig = io::load_params_file<common::RigParams>(std::string(EMVLIO_SOURCE_DIR) +
-                                                     "/config/rigs/sim_default.yaml");
-  rig.imu.topic = "/imu";
-  rig.lidar.topic = "/points";
-  rig.cameras.resize(1);
-  rig.cameras[0].id = "cam0";
-  rig.cameras[0].topic = "/cam0/compressed";
-  rig.cameras[0].width = 8;
-  rig.cameras[0].height = 6;
-  rig.cameras[0].intrinsics = Eigen::Vector4d(4.0, 4.0, 4.0, 3.0);
+  const common::RigParams rig = testing::fuzz_bag_rig();
   const std::string path = dir + "/fuzz_rig.yaml";
   io::write_file_atomically(path, io::params_to_yaml(rig));
   return path;

@@ -4,10 +4,10 @@
 // the reader gets as far into each file as it can.
 #include <fstream>
 
-#include "estimator/common/rig.hpp"
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
 #include "tests/server/estimator_server.hpp"
+#include "tests/support/fuzz_rig.hpp"
 
 namespace emvlio::server::testing {
 namespace {
@@ -19,16 +19,7 @@ const std::string kRegressions = std::string(EMVLIO_SOURCE_DIR) + "/../shared/da
 std::string config_with_fuzz_rig(const std::string& dir) {
   const std::string config = dir + "/config";
   fs::copy(std::string(EMVLIO_SOURCE_DIR) + "/config", config, fs::copy_options::recursive);
-  auto rig = io::load_params_file<common::RigParams>(config + "/rigs/sim_default.yaml");
-  rig.name = "fuzz";
-  rig.imu.topic = "/imu";
-  rig.lidar.topic = "/points";
-  rig.cameras.resize(1);
-  rig.cameras[0].id = "cam0";
-  rig.cameras[0].topic = "/cam0/compressed";
-  rig.cameras[0].width = 8;
-  rig.cameras[0].height = 6;
-  rig.cameras[0].intrinsics = Eigen::Vector4d(4.0, 4.0, 4.0, 3.0);
+  const common::RigParams rig = emvlio::testing::fuzz_bag_rig();
   io::write_file_atomically(config + "/rigs/fuzz.yaml", io::params_to_yaml(rig));
   return config;
 }
