@@ -22,10 +22,10 @@ inline common::CameraParams ncd_cam0() {
   return c;
 }
 
-// EuRoC cam0 from its sensor.yaml (an OpenCV FileStorage file). Throws if it cannot be read,
-// so a missing file fails the test instead of silently testing other numbers.
-inline common::CameraParams euroc_left() {
-  const std::string path = std::string(EMVLIO_SHARED_DATA_DIR) + "/stereo_frames/camLeftEuroc.yaml";
+// A EuRoC camera from its sensor.yaml (an OpenCV FileStorage file). Throws if it cannot be
+// read, so a missing file fails the test instead of silently testing other numbers.
+inline common::CameraParams euroc_camera(const std::string& file, const std::string& id) {
+  const std::string path = std::string(EMVLIO_SHARED_DATA_DIR) + "/stereo_frames/" + file;
   cv::FileStorage fs(path, cv::FileStorage::READ);
   if (!fs.isOpened()) throw std::runtime_error("cannot read " + path);
   std::vector<double> k, d;
@@ -36,7 +36,7 @@ inline common::CameraParams euroc_left() {
   if (k.size() != 4 || d.size() != 4 || size.size() != 2)
     throw std::runtime_error(path + ": intrinsics, distortion or resolution missing");
   common::CameraParams c;
-  c.id = "euroc_left";
+  c.id = id;
   c.model = common::CameraModel::kPinholeRadtan;
   c.intrinsics << k[0], k[1], k[2], k[3];
   c.distortion << d[0], d[1], d[2], d[3];
@@ -44,6 +44,9 @@ inline common::CameraParams euroc_left() {
   c.height = size[1];
   return c;
 }
+
+inline common::CameraParams euroc_left() { return euroc_camera("camLeftEuroc.yaml", "euroc_left"); }
+inline common::CameraParams euroc_right() { return euroc_camera("camRightEuroc.yaml", "euroc_right"); }
 
 // A measured error for RecordProperty (std::to_string prints 1e-9 as 0.000000).
 inline std::string sci(double x) {
