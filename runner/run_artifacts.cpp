@@ -15,6 +15,18 @@ nlohmann::json timing_json(const odometry::StageTiming& t) {
           {"p95_ms", t.p95_ms}};
 }
 
+nlohmann::json cameras_json(const std::vector<odometry::CameraRunStats>& cameras) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : cameras)
+    out.push_back({{"id", c.camera_id},
+                   {"images", c.images},
+                   {"mean_tracked_features", c.mean_tracked_features()},
+                   {"depth_fraction", c.depth_fraction()},
+                   {"health_frames", {{"ok", c.ok_frames}, {"degraded", c.degraded_frames},
+                                      {"blind", c.blind_frames}}}});
+  return out;
+}
+
 nlohmann::json summary_json(std::vector<double> v) {
   const odometry::StageTiming s = odometry::summarize(std::move(v));  // same statistics
   return {{"mean", s.mean_ms}, {"median", s.median_ms}, {"p95", s.p95_ms}};
@@ -99,6 +111,7 @@ std::string stats_to_json(const RunResult& r) {
   j["estimator_cpu_s"] = r.estimator_cpu_s;
   j["cpu_real_time_factor"] = r.cpu_real_time_factor;
   j["counters"] = counters_json(r.counters);
+  j["cameras"] = cameras_json(r.cameras);
   j["source"] = {{"imu_samples", r.source.imu_samples},
                  {"lidar_scans", r.source.lidar_scans},
                  {"camera_images", r.source.camera_images},

@@ -85,6 +85,7 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   out.estimator_cpu_s += 1e-3 * odo.map_worker_cpu_ms();
   out.stages = odo.stage_stats().summaries();
   out.counters = odo.counters();
+  out.cameras = odo.camera_stats();
   out.source = source.stats();
   out.final_health = odo.health();
   out.failure = odo.failure();

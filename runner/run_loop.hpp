@@ -57,6 +57,7 @@ struct RunResult {
   std::vector<ScanRow> scans;
   std::map<std::string, odometry::StageTiming> stages;
   odometry::OdometryCounters counters;
+  std::vector<odometry::CameraRunStats> cameras;  // the visual frontend, per camera
   io::SourceStats source;
   odometry::Health final_health = odometry::Health::kInitializing;
   std::string failure;            // why the estimator gave up, when final_health is failed

@@ -8,6 +8,7 @@
 #include "estimator/backend/smoother_params.hpp"
 #include "estimator/imu/static_initializer.hpp"
 #include "estimator/odometry/odometry_params.hpp"
+#include "estimator/vision/frontend_params.hpp"
 
 namespace emvlio::odometry {
 
@@ -47,12 +48,14 @@ struct EstimatorParams {
   LidarFrontendParams lidar;
   LioParams lio;
   map::MapParams map;  // voxel, ikd-Tree re-balancing, local-map cube (estimator/map)
+  vision::VisionParams vision;  // the visual frontend (estimator/vision); runs with cameras only
 
   template <class V>
   void visit(V& v) {
     v.section("lidar", lidar);
     v.section("lio", lio);
     v.section("map", map);
+    v.section("vision", vision);
   }
 };
 

@@ -86,6 +86,8 @@ class LioPipeline {
 
   // The feature clouds of the last scan (IMU frame at its end).
   const lidar::FeatureCloud& features() const { return features_; }
+  // The last scan deskewed (LiDAR frame at its end), for the visual depth window.
+  const common::LidarScan& deskewed() const { return frontend_.deskewed(); }
   // Every map point (world frame), for map.pcd.
   common::PointVector map_points() const { return map_.all_points(); }
   std::vector<common::StampedPose> keyframe_poses() const;

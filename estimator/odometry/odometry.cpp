@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "estimator/imu/propagation.hpp"
 #include "estimator/imu/static_initializer.hpp"
 
 namespace emvlio::odometry {
@@ -23,7 +24,10 @@ Odometry::Odometry(const EstimatorParams& params, const common::RigParams& rig,
       cameras_(std::move(cameras)),
       lio_(params, rig),
       health_monitor_(params.lio.health),
-      record_(record_params(params.lio.snapshot)) {}
+      record_(record_params(params.lio.snapshot)),
+      T_imu_lidar_(rig.lidar.T_imu_lidar) {
+  if (!cameras_.empty()) visual_ = std::make_unique<VisualStage>(params.vision, cameras_);
+}
 
 std::vector<ScanReport> Odometry::process(const common::ImuSample& imu) {
   ++record_.counters().imu_samples;
@@ -37,12 +41,35 @@ std::vector<ScanReport> Odometry::process(const common::LidarScan& scan) {
   return drain(false);
 }
 
-std::vector<ScanReport> Odometry::process(const common::CameraImage& /*image*/) {
-  ++record_.counters().camera_images;  // the VIO consumes images; the LIO does not
+std::vector<ScanReport> Odometry::process(const common::CameraImage& image) {
+  ++record_.counters().camera_images;  // the visual frontend consumes images; the LIO does not
+  if (visual_) record_frontend_times(visual_->add_image(image, [this](common::Timestamp t) { return pose_at(t); }));
   return {};
 }
 
-std::vector<ScanReport> Odometry::finish() { return drain(true); }
+std::vector<ScanReport> Odometry::finish() {
+  std::vector<ScanReport> done = drain(true);
+  if (visual_) record_frontend_times(visual_->finish([this](common::Timestamp t) { return pose_at(t); }));
+  return done;
+}
+
+void Odometry::record_frontend_times(const std::vector<double>& ms) {
+  for (double t : ms) record_.add_stage_time("frontend", t);
+}
+
+// The IMU pose at t: the newest estimate, propagated through the buffered IMU when t is later
+// (images arrive in time order, so the IMU up to t is there). None before initialization.
+std::optional<Eigen::Isometry3d> Odometry::pose_at(common::Timestamp t) const {
+  if (!initialized_ || health_ == Health::kFailed) return std::nullopt;
+  if (t <= state_.stamp) return state_.T_world_imu();
+  std::vector<imu::ImuInterval> intervals;
+  sync_.imu().intervals(state_.stamp, t, intervals);
+  return imu::propagate(state_, intervals, Eigen::Vector3d(0.0, 0.0, -gravity_mps2_)).T_world_imu();
+}
+
+std::vector<CameraRunStats> Odometry::camera_stats() const {
+  return visual_ ? visual_->stats() : std::vector<CameraRunStats>{};
+}
 
 std::vector<ScanReport> Odometry::drain(bool force) {
   std::vector<ScanReport> done;
@@ -52,6 +79,7 @@ std::vector<ScanReport> Odometry::drain(bool force) {
     } else if (initialized_ || try_initialize(scan->scan)) {
       done.push_back(process_scan(*scan));
       record_.add(done.back());
+      if (visual_) visual_->add_scan(lio_.deskewed(), done.back().T_world_imu * T_imu_lidar_);
     } else {
       ++record_.counters().scans_skipped_initializing;
     }
@@ -159,7 +187,7 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   const common::PointVector& sample = record_.map().points();
   s->map_points.assign(sample.begin(), sample.end());
   s->stage_timings = record_.stage_stats().summaries();
-  for (const auto& c : cameras_) s->cameras.push_back({c.id, Health::kInitializing, 0});
+  if (visual_) s->cameras = visual_->health();
   return s;
 }
 

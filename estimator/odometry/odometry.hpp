@@ -5,6 +5,7 @@
 // its outcome means; the RunRecord keeps what snapshots show, bounded in memory.
 // Synchronous and deterministic: no threads, no I/O, nothing calls back into the host.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,13 +18,14 @@
 #include "estimator/odometry/odometry_snapshot.hpp"
 #include "estimator/odometry/run_record.hpp"
 #include "estimator/odometry/scan_report.hpp"
+#include "estimator/odometry/visual_stage.hpp"
 
 namespace emvlio::odometry {
 
 class Odometry {
  public:
-  // `cameras` are the rig cameras this run uses (empty: LIO only). They are kept as a list for
-  // the VIO; the LIO ignores images.
+  // `cameras` are the rig cameras this run uses (empty: LIO only). With cameras, images go
+  // through the visual frontend (VisualStage); the LIO does not read them.
   Odometry(const EstimatorParams& params, const common::RigParams& rig,
            std::vector<common::CameraParams> cameras = {});
 
@@ -48,6 +50,10 @@ class Odometry {
   double map_worker_cpu_ms() const { return lio_.map_worker_cpu_ms(); }
   // Every map point (world frame), for map.pcd.
   common::PointVector map_points() const { return lio_.map_points(); }
+  // Per-camera statistics of the visual frontend (empty without cameras).
+  std::vector<CameraRunStats> camera_stats() const;
+  // The newest frame set's observations, or nullptr without cameras.
+  const vision::FrameSetResult* last_frame_set() const { return visual_ ? &visual_->last() : nullptr; }
   // An immutable copy for the host (version increases with every processed scan). Its cost
   // does not grow with run length (snapshot params).
   std::shared_ptr<const OdometrySnapshot> snapshot() const;
@@ -60,6 +66,8 @@ class Odometry {
   common::NavState reinitialized_state(const Eigen::Isometry3d& T_world_imu,
                                        common::Timestamp stamp) const;
   void add_keyframe_to_map_sample(const Eigen::Isometry3d& T_world_imu);
+  std::optional<Eigen::Isometry3d> pose_at(common::Timestamp t) const;
+  void record_frontend_times(const std::vector<double>& ms);
 
   EstimatorParams params_;
   double gravity_mps2_;
@@ -69,6 +77,8 @@ class Odometry {
   HealthMonitor health_monitor_;
   RunRecord record_;
   InitialGuessProvider* guess_provider_ = nullptr;
+  Eigen::Isometry3d T_imu_lidar_;
+  std::unique_ptr<VisualStage> visual_;  // only when the run has cameras
 
   bool initialized_ = false;
   Health health_ = Health::kInitializing;

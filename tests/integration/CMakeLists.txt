@@ -9,3 +9,9 @@ emvlio_add_test(emvlio_lio_slow_tests
   LIBS emvlio_runner emvlio_sim
   LABELS slow
   TIMEOUT 3600)
+# The visual frontend in a run with all three cameras (renders: ~20 s).
+emvlio_add_test(emvlio_visual_frontend_run_tests
+  SOURCES visual_frontend_run_test.cpp
+  LIBS emvlio_runner emvlio_sim
+  LABELS integration
+  TIMEOUT 600)
