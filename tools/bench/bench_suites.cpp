@@ -35,6 +35,8 @@ int run_bench_lio(const Args& args);  // tools/bench/bench_lio.cpp
 
 int run_bench_soak(const Args& args);  // tools/bench/bench_soak.cpp
 
+int run_bench_frontend(const Args& args);  // tools/bench/bench_frontend.cpp
+
 const std::vector<BenchSuite>& bench_suites() {
   // Each issue adds its suite here.
   static const std::vector<BenchSuite> suites = {
@@ -51,6 +53,8 @@ const std::vector<BenchSuite>& bench_suites() {
       {"sim", "simulator: LiDAR scan, camera frame, IMU, one simulated second", run_bench_sim},
       {"map", "ikd-Tree vs static kd-tree: update, 5-NN, rebuild, memory", run_bench_map},
       {"io", "PCD ascii/binary/compressed, PointCloud2 decode, 1 s of bag vs folder", run_bench_io},
+      {"frontend", "visual frontend: one camera's KLT tracker, a three-camera frame set on 2 workers",
+       run_bench_frontend},
       {"eval", "evaluation: association (binary search vs argmin scan), evaluate()", run_bench_eval},
   };
   return suites;
