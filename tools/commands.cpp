@@ -10,6 +10,7 @@ const std::vector<Subcommand>& subcommands() {
       {"eval", "compare trajectories (APE/RPE as evo computes them)", run_eval},
       {"render", "render a map snapshot to PNG or export a mesh", run_render},
       {"bench", "run the benchmarks (map, lio, render, server)", run_bench},
+      {"rig", "rig files: import-kalibr (a Kalibr camchain-imucam.yaml as the rig's cameras)", run_rig},
   };
   return list;
 }

@@ -22,6 +22,7 @@ int run_sim(const Args& args);
 int run_eval(const Args& args);
 int run_render(const Args& args);
 int run_bench(const Args& args);
+int run_rig(const Args& args);
 
 // Where the shipped config/ folder is (the source tree this binary was built from).
 std::string default_config_dir();

@@ -7,3 +7,5 @@ emvlio_add_library(emvlio_io
   PRIVATE yaml-cpp emvlio_rosbag opencv_imgcodecs opencv_imgproc opencv_core)
 # Trajectory files (TUM, KITTI, Newer College csv).
 target_sources(emvlio_io PRIVATE trajectory_io.cpp)
+# Kalibr camchain import (emvlio rig import-kalibr).
+target_sources(emvlio_io PRIVATE kalibr_import.cpp)
