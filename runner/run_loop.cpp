@@ -82,7 +82,7 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
     consume(timed(out, [&] { return std::visit([&odo](const auto& x) { return odo.process(x); }, *m); }));
   }
   consume(timed(out, [&] { return odo.finish(); }));
-  out.estimator_cpu_s += 1e-3 * odo.map_worker_cpu_ms();
+  out.estimator_cpu_s += 1e-3 * (odo.map_worker_cpu_ms() + odo.frontend_worker_cpu_ms());
   out.stages = odo.stage_stats().summaries();
   out.counters = odo.counters();
   out.cameras = odo.camera_stats();

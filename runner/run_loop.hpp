@@ -66,7 +66,8 @@ struct RunResult {
   double source_wall_s = 0.0;     // inside SequenceSource::next
   double real_time_factor = 0.0;  // data_duration_s / estimator_wall_s
   // CPU time of the estimator: the calling thread inside Odometry::process / finish plus the
-  // maps' rebuild workers, not a source's own threads (differs from wall time when the
+  // maps' rebuild workers and the visual frontend's workers (not OpenCV's own pool inside
+  // them), not a source's own threads (differs from wall time when the
   // machine is shared: the figure to compare across loads), and data duration / that.
   double estimator_cpu_s = 0.0;
   double cpu_real_time_factor = 0.0;

@@ -48,6 +48,8 @@ class Odometry {
   const OdometryCounters& counters() const { return record_.counters(); }
   // CPU time [ms] of the maps' own threads so far (the ikd-Tree's rebuild worker).
   double map_worker_cpu_ms() const { return lio_.map_worker_cpu_ms(); }
+  // CPU time [ms] of the visual frontend's worker threads so far (0 without cameras).
+  double frontend_worker_cpu_ms() const { return visual_ ? visual_->worker_cpu_ms() : 0.0; }
   // Every map point (world frame), for map.pcd.
   common::PointVector map_points() const { return lio_.map_points(); }
   // Per-camera statistics of the visual frontend (empty without cameras).

@@ -44,6 +44,7 @@ class VisualStage {
   void add_scan(const common::LidarScan& deskewed, const Eigen::Isometry3d& T_world_lidar);
 
   const std::vector<CameraRunStats>& stats() const { return stats_; }
+  double worker_cpu_ms() const { return frontend_.worker_cpu_ms(); }
   std::vector<CameraHealth> health() const;
   // The newest frame set's observations (empty before the first).
   const vision::FrameSetResult& last() const { return last_; }

@@ -62,6 +62,8 @@ class MultiCameraFrontend {
   // Tracks every camera of the set (in parallel), judges its health, then associates depth
   // when `depth` has a window. Deterministic whatever the thread timing.
   FrameSetResult process(const FrameSet& set, const DepthInput& depth = {});
+  // CPU time of the pool's worker threads so far [ms] (the caller's own thread not included).
+  double worker_cpu_ms() const { return pool_.worker_cpu_ms(); }
 
  private:
   CameraObservations process_camera(std::size_t i, const std::optional<common::CameraImage>& image);

@@ -1,5 +1,7 @@
 #include "estimator/vision/task_pool.hpp"
 
+#include "estimator/common/cpu_clock.hpp"
+
 namespace emvlio::vision {
 
 TaskPool::TaskPool(int workers) {
@@ -32,6 +34,11 @@ void TaskPool::run(const std::vector<std::function<void()>>& jobs) {
   if (error_) std::rethrow_exception(error_);
 }
 
+double TaskPool::worker_cpu_ms() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return 1e-6 * static_cast<double>(worker_cpu_ns_);
+}
+
 void TaskPool::work() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
@@ -41,12 +48,15 @@ void TaskPool::work() {
     const auto& job = (*jobs_)[i];
     lock.unlock();
     std::exception_ptr error;
+    const std::int64_t cpu0 = common::thread_cpu_ns();
     try {
       job();
     } catch (...) {
       error = std::current_exception();
     }
+    const std::int64_t cpu = common::thread_cpu_ns() - cpu0;
     lock.lock();
+    worker_cpu_ns_ += cpu;
     if (error && i < error_job_) {  // the lowest failing job's, whoever finished first
       error_ = error;
       error_job_ = i;

@@ -4,6 +4,7 @@
 // which worker ran them or in what order; the exception of the lowest failing job is rethrown to the
 // caller.
 #include <condition_variable>
+#include <cstdint>
 #include <cstddef>
 #include <exception>
 #include <functional>
@@ -23,16 +24,20 @@ class TaskPool {
 
   void run(const std::vector<std::function<void()>>& jobs);
   int workers() const { return static_cast<int>(threads_.size()); }
+  // CPU time the worker threads spent in jobs so far [ms] (0 without threads: then the jobs
+  // ran on the caller's thread and count there).
+  double worker_cpu_ms() const;
 
  private:
   void work();
 
   std::vector<std::thread> threads_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable wake_, done_;
   const std::vector<std::function<void()>>* jobs_ = nullptr;
   std::size_t next_ = 0, finished_ = 0;
   std::size_t error_job_ = 0;
+  std::int64_t worker_cpu_ns_ = 0;
   bool stop_ = false;
   std::exception_ptr error_;
 };

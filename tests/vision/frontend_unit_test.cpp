@@ -4,6 +4,9 @@
 
 #include "estimator/vision/depth_association.hpp"
 #include "estimator/vision/multi_camera_frontend.hpp"
+#include "estimator/vision/task_pool.hpp"
+
+#include <stdexcept>
 
 namespace emvlio::vision {
 namespace {
@@ -21,6 +24,37 @@ common::CameraImage uniform(int grey, int w = 64, int h = 48) {
   img.height = h;
   img.pixels.assign(static_cast<std::size_t>(w * h), static_cast<std::uint8_t>(grey));
   return img;
+}
+
+TEST(TaskPool, RunsEveryJobOnceAndRethrowsTheLowestFailingJob) {
+  TaskPool pool(2);
+  std::vector<int> out(7, 0);
+  std::vector<std::function<void()>> jobs;
+  for (int i = 0; i < 7; ++i)
+    jobs.emplace_back([&out, i] {
+      volatile double x = 0;  // a little CPU, so the workers' clock moves
+      for (int k = 0; k < 200000; ++k) x = x + k;
+      out[static_cast<std::size_t>(i)] += i * i;
+    });
+  pool.run(jobs);
+  pool.run(jobs);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(out[static_cast<std::size_t>(i)], 2 * i * i);
+  EXPECT_GT(pool.worker_cpu_ms(), 0.0);
+  std::vector<std::function<void()>> failing = {
+      [] {}, [] { throw std::runtime_error("job 1"); }, [] { throw std::runtime_error("job 2"); }};
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    try {
+      pool.run(failing);
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "job 1");
+    }
+  }
+  TaskPool inline_pool(1);
+  EXPECT_EQ(inline_pool.workers(), 0);
+  inline_pool.run(jobs);
+  EXPECT_EQ(out[3], 27);
+  EXPECT_EQ(inline_pool.worker_cpu_ms(), 0.0);
 }
 
 TEST(CameraHealth, ImageRulesSaturatedDarkFrozen) {
