@@ -82,14 +82,14 @@ CellGrid project_window(const LidarPointWindow& window, const CameraModel& cam,
                         const Eigen::Isometry3d& T_world_cam, const DepthAssociationParams& p) {
   CellGrid grid(cam, p.cell_px);
   const Eigen::Isometry3d T_cam_world = T_world_cam.inverse();
-  const double w = cam.width() - 0.5, h = cam.height() - 0.5;
+  const double w = cam.width(), h = cam.height();  // cells cover [0, w) x [0, h)
   window.for_each([&](const Eigen::Vector3f& pw) {
     const Eigen::Vector3d q = T_cam_world * pw.cast<double>();
     if (q.z() <= 1e-3) return;
     const double r = q.norm();
     if (r < p.min_depth_m || r > p.max_depth_m) return;
     const ProjectResult px = cam.project(q);
-    if (!px.valid || px.pixel.x() < -0.5 || px.pixel.y() < -0.5 || px.pixel.x() >= w || px.pixel.y() >= h)
+    if (!px.valid || !(px.pixel.x() >= 0.0) || !(px.pixel.y() >= 0.0) || px.pixel.x() >= w || px.pixel.y() >= h)
       return;
     grid.offer(px.pixel, q, r);
   });
