@@ -126,23 +126,26 @@ std::string stats_to_json(const RunResult& r) {
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-std::optional<eval::EvaluationResult> write_run_artifacts(const std::string& dir,
-                                                          const RunResult& r,
-                                                          const common::Trajectory& ground_truth) {
+RunArtifacts write_run_artifacts(const std::string& dir, const RunResult& r,
+                                 const common::Trajectory& ground_truth) {
   io::write_tum(dir + "/trajectory.tum", r.trajectory);
   io::write_kitti(dir + "/trajectory.kitti", r.trajectory);
   write_map_pcd(dir + "/map.pcd", r.map_points);
   io::write_file_atomically(dir + "/stats.json", stats_to_json(r));
-  if (ground_truth.empty()) return std::nullopt;
+  RunArtifacts out;
+  if (ground_truth.empty()) return out;
   io::write_tum(dir + "/groundtruth.tum", ground_truth);
-  if (r.trajectory.size() < 3) return std::nullopt;
-  try {
-    eval::EvaluationResult ev = eval::evaluate(ground_truth, r.trajectory);
-    io::write_file_atomically(dir + "/evaluation.json", eval::to_json(ev, false));
-    return ev;
-  } catch (const eval::EvaluationError&) {
-    return std::nullopt;  // too few matched poses to align: no evaluation, not a failed run
+  if (r.trajectory.size() < 3) {
+    out.no_evaluation = std::to_string(r.trajectory.size()) + " poses estimated, 3 needed to align";
+    return out;
   }
+  try {
+    out.evaluation = eval::evaluate(ground_truth, r.trajectory);
+    io::write_file_atomically(dir + "/evaluation.json", eval::to_json(*out.evaluation, false));
+  } catch (const eval::EvaluationError& e) {
+    out.no_evaluation = e.what();  // too few matched poses to align: said, not a failed run
+  }
+  return out;
 }
 
 }  // namespace emvlio::runner

@@ -17,10 +17,15 @@ namespace emvlio::runner {
 // stats.json of a run.
 std::string stats_to_json(const RunResult& result);
 
-// Writes every artifact above into dir (each file atomically). Returns the evaluation when
-// there was ground truth and enough matched poses to align (else no evaluation.json).
-std::optional<eval::EvaluationResult> write_run_artifacts(const std::string& dir,
-                                                          const RunResult& result,
-                                                          const common::Trajectory& ground_truth);
+struct RunArtifacts {
+  // With ground truth and enough matched poses to align; else no evaluation.json and, when
+  // there was ground truth, why not (no_evaluation).
+  std::optional<eval::EvaluationResult> evaluation;
+  std::string no_evaluation;
+};
+
+// Writes every artifact above into dir (each file atomically).
+RunArtifacts write_run_artifacts(const std::string& dir, const RunResult& result,
+                                 const common::Trajectory& ground_truth);
 
 }  // namespace emvlio::runner

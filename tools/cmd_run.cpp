@@ -80,11 +80,13 @@ int run_run(const Args& args) {
 
   ProgressPrinter progress;
   const runner::RunResult r = runner::run_estimator(*in.source, cfg.estimator, cameras, &progress, in.span);
-  const auto ev = runner::write_run_artifacts(a.out, r, in.ground_truth);
+  const runner::RunArtifacts written = runner::write_run_artifacts(a.out, r, in.ground_truth);
   std::fprintf(stderr, "emvlio run: %lld scans in %.2f s (input %.2f s), real-time factor %.2f, health %s\n",
                static_cast<long long>(r.counters.scans_processed), r.estimator_wall_s,
                r.source_wall_s, r.real_time_factor, odometry::health_name(r.final_health));
-  if (ev) std::cerr << eval::format_tables(*ev);
+  if (written.evaluation) std::cerr << eval::format_tables(*written.evaluation);
+  if (!written.no_evaluation.empty())
+    std::cerr << "emvlio run: no evaluation.json: " << written.no_evaluation << "\n";
   std::cerr << "emvlio run: results in " << a.out << "\n";
   if (r.final_health == odometry::Health::kFailed) {
     std::cerr << "emvlio run: the estimator gave up: " << r.failure << "\n";

@@ -15,6 +15,43 @@ RunRecordParams record_params(const SnapshotParams& p) {
   r.map_voxel_m = p.map_voxel_m;
   return r;
 }
+
+// The report fields of one pipeline result (sizes, search effort, stage times).
+ScanReport report_of(const LioScanResult& r) {
+  ScanReport report;
+  report.stamp = r.stamp;
+  report.guess_from_provider = r.guess_from_provider;
+  report.keyframe = r.keyframe;
+  report.event = r.verdict.trusted ? "" : r.verdict.reason;
+  report.points_input = r.frontend.input_points;
+  report.points_projected = r.frontend.projected_points;
+  report.points_after_noise_removal = r.frontend.noise.kept;
+  report.edge_points = r.frontend.edge_points;
+  report.planar_points = r.frontend.planar_points;
+  report.noise_removal_ms = r.frontend.timings.noise_removal_ms;
+  report.features_ms = r.frontend.timings.features_ms;
+  report.prehandle_ms = r.times.prehandle_ms;
+  report.prehandle_cpu_ms = r.times.prehandle_cpu_ms;
+  report.keyframe_extraction_ms = r.times.keyframe_extraction_ms;
+  report.optimization_cpu_ms = r.times.optimization_cpu_ms;
+  report.smoother_ms = r.times.smoother_ms;
+  report.map_update_ms = r.times.map_update_ms;
+  report.mapping_cpu_ms = r.times.mapping_cpu_ms;
+  if (r.match) {
+    const registration::ScanMatchResult& m = *r.match;
+    report.optimization_ms = m.optimization_ms;
+    report.nns_ms = m.nns_ms;
+    report.iterations = m.iterations;
+    report.nns_calls = m.nns_calls;
+    report.knn_queries = m.knn_queries;
+    report.correspondences = m.edge_correspondences + m.planar_correspondences;
+    report.match_ok = m.ok;
+    report.converged = m.converged;
+    report.degenerate = m.degenerate;
+  }
+  if (r.smoother) report.smoother_iterations = r.smoother->iterations;
+  return report;
+}
 }  // namespace
 
 Odometry::Odometry(const EstimatorParams& params, const common::RigParams& rig,
@@ -118,8 +155,7 @@ ScanReport Odometry::process_scan(const TimedScan& scan) {
   report.total_ms = total.ms();
   report.total_cpu_ms = total_cpu.ms();
   if (r.keyframe) add_keyframe_to_map_sample(r.first_scan ? r.guess : r.match->T_world_imu);
-  last_pose_ = {report.stamp, report.T_world_imu};
-  has_last_pose_ = true;
+  last_pose_ = common::StampedPose{report.stamp, report.T_world_imu};
   return report;
 }
 
@@ -154,9 +190,9 @@ common::NavState Odometry::reinitialized_state(const Eigen::Isometry3d& T_world_
   s.stamp = stamp;
   s.q_world_imu = Eigen::Quaterniond(T_world_imu.linear()).normalized();
   s.p_world_imu = T_world_imu.translation();
-  if (has_last_pose_) {
-    const double dt = common::to_seconds(stamp - last_pose_.stamp);
-    if (dt > 0.0) s.v_world = (s.p_world_imu - last_pose_.T_world_imu.translation()) / dt;
+  if (last_pose_) {
+    const double dt = common::to_seconds(stamp - last_pose_->stamp);
+    if (dt > 0.0) s.v_world = (s.p_world_imu - last_pose_->T_world_imu.translation()) / dt;
   }
   const auto& sp = params_.lio.smoother;
   if (!(s.v_world.norm() < sp.max_velocity_mps)) s.v_world.setZero();
@@ -189,42 +225,6 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   s->stage_timings = record_.stage_stats().summaries();
   if (visual_) s->cameras = visual_->health();
   return s;
-}
-
-ScanReport report_of(const LioScanResult& r) {
-  ScanReport report;
-  report.stamp = r.stamp;
-  report.guess_from_provider = r.guess_from_provider;
-  report.keyframe = r.keyframe;
-  report.event = r.verdict.trusted ? "" : r.verdict.reason;
-  report.points_input = r.frontend.input_points;
-  report.points_projected = r.frontend.projected_points;
-  report.points_after_noise_removal = r.frontend.noise.kept;
-  report.edge_points = r.frontend.edge_points;
-  report.planar_points = r.frontend.planar_points;
-  report.noise_removal_ms = r.frontend.timings.noise_removal_ms;
-  report.features_ms = r.frontend.timings.features_ms;
-  report.prehandle_ms = r.times.prehandle_ms;
-  report.prehandle_cpu_ms = r.times.prehandle_cpu_ms;
-  report.keyframe_extraction_ms = r.times.keyframe_extraction_ms;
-  report.optimization_cpu_ms = r.times.optimization_cpu_ms;
-  report.smoother_ms = r.times.smoother_ms;
-  report.map_update_ms = r.times.map_update_ms;
-  report.mapping_cpu_ms = r.times.mapping_cpu_ms;
-  if (r.match) {
-    const registration::ScanMatchResult& m = *r.match;
-    report.optimization_ms = m.optimization_ms;
-    report.nns_ms = m.nns_ms;
-    report.iterations = m.iterations;
-    report.nns_calls = m.nns_calls;
-    report.knn_queries = m.knn_queries;
-    report.correspondences = m.edge_correspondences + m.planar_correspondences;
-    report.match_ok = m.ok;
-    report.converged = m.converged;
-    report.degenerate = m.degenerate;
-  }
-  if (r.smoother) report.smoother_iterations = r.smoother->iterations;
-  return report;
 }
 
 }  // namespace emvlio::odometry

@@ -55,8 +55,8 @@ class Odometry {
   std::vector<CameraRunStats> camera_stats() const;
   // The newest frame set's observations, or nullptr without cameras.
   const vision::FrameSetResult* last_frame_set() const { return visual_ ? &visual_->last() : nullptr; }
-  // An immutable copy for the host (version increases with every processed scan). Its cost
-  // does not grow with run length (snapshot params).
+  // An immutable copy for the host (version increases with every processed scan). Its size,
+  // and so its cost, is capped by the snapshot params, however long the run.
   std::shared_ptr<const OdometrySnapshot> snapshot() const;
 
  private:
@@ -85,11 +85,7 @@ class Odometry {
   Health health_ = Health::kInitializing;
   std::string failure_;
   common::NavState state_;
-  common::StampedPose last_pose_;
-  bool has_last_pose_ = false;
+  std::optional<common::StampedPose> last_pose_;  // of the newest report
 };
-
-// The report fields of one pipeline result (sizes, search effort, stage times).
-ScanReport report_of(const LioScanResult& result);
 
 }  // namespace emvlio::odometry

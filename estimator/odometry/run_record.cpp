@@ -31,13 +31,8 @@ MapSample::MapSample(double voxel_m, std::size_t capacity)
     : voxel_m_(voxel_m > 0.0 ? voxel_m : 0.2), capacity_(std::max<std::size_t>(capacity, 1)) {}
 
 bool MapSample::insert(const common::Point& p) {
-  // 21 bits per axis of voxel index (+-1M voxels): packed into one key.
-  auto index = [this](float c) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(c / voxel_m_)) + (1 << 20)) & 0x1fffff;
-  };
   if (!p.allFinite()) return false;
-  const std::uint64_t key = index(p.x()) | index(p.y()) << 21 | index(p.z()) << 42;
-  if (!occupied_.insert(key).second) return false;
+  if (!occupied_.insert(map::voxel_key(p, static_cast<float>(voxel_m_))).second) return false;
   points_.push_back(p);
   return true;
 }

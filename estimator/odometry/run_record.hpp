@@ -9,6 +9,7 @@
 
 #include "estimator/common/nav_state.hpp"
 #include "estimator/common/point.hpp"
+#include "estimator/map/voxel.hpp"
 #include "estimator/odometry/scan_report.hpp"
 #include "estimator/odometry/stage_stats.hpp"
 
@@ -48,7 +49,7 @@ class MapSample {
   double voxel_m_;
   std::size_t capacity_;
   common::PointVector points_;
-  std::unordered_set<std::uint64_t> occupied_;
+  std::unordered_set<map::VoxelKey, map::VoxelKeyHash> occupied_;
 };
 
 struct RunRecordParams {

@@ -36,12 +36,6 @@ MultiCameraFrontend::MultiCameraFrontend(std::vector<common::CameraParams> camer
     trackers_.emplace_back(cameras_[i], static_cast<std::uint32_t>(i), params_.tracker);
 }
 
-int MultiCameraFrontend::index_of(const std::string& camera_id) const {
-  for (std::size_t i = 0; i < cameras_.size(); ++i)
-    if (cameras_[i].id == camera_id) return static_cast<int>(i);
-  return -1;
-}
-
 // One camera: the image verdict first (a blind image is not tracked, and its tracks are
 // dropped: what KLT finds in a washed-out or repeated image is not motion), then tracking and
 // the track-count verdict.

@@ -56,8 +56,6 @@ class MultiCameraFrontend {
   MultiCameraFrontend(std::vector<common::CameraParams> cameras, const VisionParams& params);
 
   const std::vector<common::CameraParams>& cameras() const { return cameras_; }
-  // Index of a camera id in the list, or -1.
-  int index_of(const std::string& camera_id) const;
 
   // Tracks every camera of the set (in parallel), judges its health, then associates depth
   // when `depth` has a window. Deterministic whatever the thread timing.

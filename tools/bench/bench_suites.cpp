@@ -44,7 +44,7 @@ const std::vector<BenchSuite>& bench_suites() {
        run_bench_lidar},
       {"lio", "the paper's LIO ablation A-D (Table III) on a scenario, with ATE and real-time factor",
        run_bench_lio},
-      {"soak", "an hour of a looping walk: snapshot build time and RSS stay flat",
+      {"soak", "an hour of a looping walk: snapshot build time and RSS at checkpoints",
        run_bench_soak},
       {"server", "loopback load: 200 status/s + 5 snapshots/s during a job (p99, real-time factor)",
        run_bench_server},
