@@ -1,5 +1,7 @@
 #include "runner/run_artifacts.hpp"
 
+#include <stdexcept>
+
 #include <nlohmann/json.hpp>
 
 #include "estimator/io/atomic_file.hpp"
@@ -27,8 +29,8 @@ nlohmann::json cameras_json(const std::vector<odometry::CameraRunStats>& cameras
   return out;
 }
 
-nlohmann::json summary_json(std::vector<double> v) {
-  const odometry::StageTiming s = odometry::summarize(std::move(v));  // same statistics
+nlohmann::json summary_json(const PerScanStats& stats, const std::string& name) {
+  const odometry::StageTiming s = stats.summary(name);  // "_ms" is the stages' unit, not these
   return {{"mean", s.mean_ms}, {"median", s.median_ms}, {"p95", s.p95_ms}};
 }
 
@@ -63,23 +65,13 @@ nlohmann::json counters_json(const odometry::OdometryCounters& c) {
 }
 
 // Per-scan sizes and search effort, summarized (search effort over the matched scans).
-void add_per_scan_summaries(const std::vector<ScanRow>& rows, nlohmann::json& j) {
-  std::vector<double> before, after, features, iterations, nns_calls, knn;
-  for (const auto& s : rows) {
-    before.push_back(s.points_before_noise_removal);
-    after.push_back(s.points_after_noise_removal);
-    features.push_back(s.edge_points + s.planar_points);
-    if (s.iterations == 0) continue;
-    iterations.push_back(s.iterations);
-    nns_calls.push_back(s.nns_calls);
-    knn.push_back(static_cast<double>(s.knn_queries));
-  }
-  j["points_per_scan"] = {{"before_noise_removal", summary_json(before)},
-                          {"after_noise_removal", summary_json(after)},
-                          {"features", summary_json(features)}};
-  j["iterations_per_scan"] = summary_json(iterations);
-  j["nns_calls_per_scan"] = summary_json(nns_calls);
-  j["knn_queries_per_scan"] = summary_json(knn);
+void add_per_scan_summaries(const PerScanStats& stats, nlohmann::json& j) {
+  j["points_per_scan"] = {{"before_noise_removal", summary_json(stats, "points_before_noise_removal")},
+                          {"after_noise_removal", summary_json(stats, "points_after_noise_removal")},
+                          {"features", summary_json(stats, "features")}};
+  j["iterations_per_scan"] = summary_json(stats, "iterations");
+  j["nns_calls_per_scan"] = summary_json(stats, "nns_calls");
+  j["knn_queries_per_scan"] = summary_json(stats, "knn_queries");
 }
 
 void write_map_pcd(const std::string& path, const common::PointVector& points) {
@@ -103,7 +95,7 @@ std::string stats_to_json(const RunResult& r) {
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, t] : r.stages) stages[name] = timing_json(t);
   j["stages"] = stages;
-  add_per_scan_summaries(r.scans, j);
+  add_per_scan_summaries(r.per_scan, j);
   j["data_duration_s"] = r.data_duration_s;
   j["estimator_wall_s"] = r.estimator_wall_s;
   j["input_wall_s"] = r.source_wall_s;
@@ -119,11 +111,23 @@ std::string stats_to_json(const RunResult& r) {
   j["final_health"] = odometry::health_name(r.final_health);
   j["failure"] = r.failure;
   j["map_points"] = r.map_points.size();
-  nlohmann::json scans = nlohmann::json::array();
-  for (const auto& s : r.scans) scans.push_back(scan_json(s));
-  j["scans"] = std::move(scans);
   // Error handler "replace": an event that quotes foreign bytes never makes invalid JSON.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+ScanRowsFile::ScanRowsFile(const std::string& dir) : path_(dir + "/scans.jsonl"), out_(path_) {
+  if (!out_) throw std::runtime_error(path_ + ": cannot write");
+}
+
+void ScanRowsFile::add(const ScanRow& row) {
+  // Error handler "replace": an event that quotes foreign bytes never makes invalid JSON.
+  out_ << scan_json(row).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  if (!out_) throw std::runtime_error(path_ + ": write failed");
+}
+
+void ScanRowsFile::close() {
+  out_.close();
+  if (out_.fail()) throw std::runtime_error(path_ + ": write failed");
 }
 
 RunArtifacts write_run_artifacts(const std::string& dir, const RunResult& r,

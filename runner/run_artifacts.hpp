@@ -3,9 +3,11 @@
 //   trajectory.tum, trajectory.kitti   the IMU pose at every scan end (all of them)
 //   map.pcd                            every map point (world frame, the map's voxels)
 //   stats.json                         stage timings, sizes per scan, counters, health (one schema)
+//   scans.jsonl                        one JSON object per scan, written as the run goes (ScanRowsFile)
 //   groundtruth.tum, evaluation.json   with ground truth: it in the IMU frame, and APE/RPE as
 //                                      `emvlio eval` computes them (SE(3) alignment)
 // The effective config (config.yaml, rig.yaml) is written before the run (run_config.hpp).
+#include <fstream>
 #include <optional>
 #include <string>
 
@@ -16,6 +18,19 @@ namespace emvlio::runner {
 
 // stats.json of a run.
 std::string stats_to_json(const RunResult& result);
+
+// scans.jsonl in dir: each scan's row appended as it completes, so that a run of any length
+// keeps no rows in memory and a failed run leaves the rows up to its failure.
+class ScanRowsFile : public ScanSink {
+ public:
+  explicit ScanRowsFile(const std::string& dir);  // throws when the file cannot be created
+  void add(const ScanRow& row) override;
+  void close();  // flushes; throws when a write failed
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
 
 struct RunArtifacts {
   // With ground truth and enough matched poses to align; else no evaluation.json and, when

@@ -1,6 +1,7 @@
 #include "runner/run_loop.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <variant>
 
 #include "estimator/common/cpu_clock.hpp"
@@ -47,9 +48,32 @@ ScanRow row_of(const odometry::ScanReport& s) {
   return r;
 }
 
+void PerScanStats::add(const ScanRow& s) {
+  const double features = s.edge_points + s.planar_points;
+  stats_.add("points_before_noise_removal", s.points_before_noise_removal);
+  stats_.add("points_after_noise_removal", s.points_after_noise_removal);
+  stats_.add("features", features);
+  if (s.iterations == 0) return;
+  stats_.add("matched.points_before_noise_removal", s.points_before_noise_removal);
+  stats_.add("matched.points_after_noise_removal", s.points_after_noise_removal);
+  stats_.add("matched.features", features);
+  stats_.add("matched.edge_points", s.edge_points);
+  stats_.add("matched.planar_points", s.planar_points);
+  stats_.add("iterations", s.iterations);
+  stats_.add("nns_calls", s.nns_calls);
+  stats_.add("knn_queries", static_cast<double>(s.knn_queries));
+}
+
+odometry::StageTiming PerScanStats::summary(const std::string& name) const {
+  odometry::StageTiming s = stats_.summary(name);
+  s.median_ms = std::round(s.median_ms);
+  s.p95_ms = std::round(s.p95_ms);
+  return s;
+}
+
 RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorParams& params,
                         const std::vector<common::CameraParams>& cameras, RunObserver* observer,
-                        std::pair<common::Timestamp, common::Timestamp> span) {
+                        std::pair<common::Timestamp, common::Timestamp> span, ScanSink* scans) {
   RunResult out;
   odometry::Odometry odo(params, source.rig(), cameras);
   const bool span_known = span.second > span.first;
@@ -58,7 +82,9 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   auto consume = [&](const std::vector<odometry::ScanReport>& done) {
     for (const auto& r : done) {
       out.trajectory.push_back({r.stamp, r.T_world_imu});
-      out.scans.push_back(row_of(r));
+      const ScanRow row = row_of(r);
+      out.per_scan.add(row);
+      if (scans) scans->add(row);
     }
     if (done.empty() || !observer) return;
     RunProgress p;
@@ -95,18 +121,6 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   out.map_points = odo.map_points();
   out.final_snapshot = odo.snapshot();
   return out;
-}
-
-double mean_over_scans(const std::vector<ScanRow>& scans, double (*field)(const ScanRow&),
-                       bool matched_only) {
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (const auto& r : scans) {
-    if (matched_only && r.iterations == 0) continue;
-    sum += field(r);
-    ++n;
-  }
-  return n ? sum / static_cast<double>(n) : 0.0;
 }
 
 }  // namespace emvlio::runner

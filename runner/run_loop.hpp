@@ -42,6 +42,29 @@ struct RunProgress {
   odometry::Health health = odometry::Health::kInitializing;
 };
 
+// Where the per-scan rows go as the run makes them (the run keeps none of them in memory).
+class ScanSink {
+ public:
+  virtual ~ScanSink() = default;
+  virtual void add(const ScanRow& row) = 0;
+};
+
+// Per-scan quantities summarized in bounded memory (streaming quantiles; count and mean exact):
+// over every scan "points_before_noise_removal", "points_after_noise_removal", "features";
+// over the scans that ran scan matching the same names prefixed "matched.", and
+// "matched.edge_points", "matched.planar_points", "iterations", "nns_calls", "knn_queries".
+class PerScanStats {
+ public:
+  void add(const ScanRow& row);
+  // Median and p95 rounded to whole numbers: every quantity is a count, and the 0.5 % bins
+  // then give small counts exactly.
+  odometry::StageTiming summary(const std::string& name) const;
+  double mean(const std::string& name) const { return summary(name).mean_ms; }
+
+ private:
+  odometry::StageStats stats_;
+};
+
 class RunObserver {
  public:
   virtual ~RunObserver() = default;
@@ -54,7 +77,7 @@ class RunObserver {
 
 struct RunResult {
   common::Trajectory trajectory;  // IMU frame at every scan end
-  std::vector<ScanRow> scans;
+  PerScanStats per_scan;
   std::map<std::string, odometry::StageTiming> stages;
   odometry::OdometryCounters counters;
   std::vector<odometry::CameraRunStats> cameras;  // the visual frontend, per camera
@@ -76,14 +99,12 @@ struct RunResult {
 };
 
 // Runs the estimator over the whole source. `span` is the input's [start, end] for progress
-// ({0, 0}: unknown). Exceptions from the source, the estimator or the observer propagate.
+// ({0, 0}: unknown); each scan's row goes to `scans` when given. Exceptions from the source,
+// the estimator, the observer or the sink propagate.
 RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorParams& params,
                         const std::vector<common::CameraParams>& cameras,
                         RunObserver* observer = nullptr,
-                        std::pair<common::Timestamp, common::Timestamp> span = {0, 0});
-
-// Mean of a per-scan quantity over the scans that ran scan matching (all scans for sizes).
-double mean_over_scans(const std::vector<ScanRow>& scans, double (*field)(const ScanRow&),
-                       bool matched_only);
+                        std::pair<common::Timestamp, common::Timestamp> span = {0, 0},
+                        ScanSink* scans = nullptr);
 
 }  // namespace emvlio::runner

@@ -79,8 +79,10 @@ JobResult EstimatorJobRunner::run(const JobSpec& spec, const JobContext& ctx) {
   runner::write_effective_config(config, ctx.job_dir);
   runner::OpenedInput in = runner::open_input(job_input_spec(spec, config_dir_), config);
   JobObserver observer(ctx);
-  const runner::RunResult r = runner::run_estimator(*in.source, config.estimator,
-                                                    in.source->rig().cameras, &observer, in.span);
+  runner::ScanRowsFile scan_rows(ctx.job_dir);
+  const runner::RunResult r = runner::run_estimator(*in.source, config.estimator, in.source->rig().cameras,
+                                                    &observer, in.span, &scan_rows);
+  scan_rows.close();
   ctx.publish(r.final_snapshot, 1.0, r.data_duration_s);
   runner::write_run_artifacts(ctx.job_dir, r, in.ground_truth);
   if (r.final_health == odometry::Health::kFailed)

@@ -201,7 +201,7 @@ void HttpServer::Impl::add_job_routes() {
            if (!jobs.get(id)) throw RequestError(404, "id", "no such job");
            const auto snap = jobs.snapshot(id);
            const std::string gt = groundtruth_xy_json(jobs.job_dir(id));
-           const std::string est = snap.snapshot ? xy_polyline_json(snap.snapshot->trajectory, 2000) : "[]";
+           const std::string est = snap.snapshot ? xy_polyline_json(snap.snapshot->trajectory.to_vector(), 2000) : "[]";
            send_json(res, 200, "{\"version\":" + std::to_string(snap.version) + ",\"estimate\":" + est +
                                    ",\"ground_truth\":" + gt + "}");
          });

@@ -63,6 +63,7 @@ const std::vector<ArtifactType>& artifact_types() {
       {"map.obj", "model/obj"},
       {"map.mtl", "text/plain; charset=utf-8"},
       {"stats.json", "application/json"},
+      {"scans.jsonl", "application/x-ndjson"},
       {"evaluation.json", "application/json"},
       {"config.yaml", "application/yaml"},
       {"rig.yaml", "application/yaml"},

@@ -37,8 +37,9 @@ std::string groundtruth_xy_json(const std::string& dir) {
 }
 
 void write_trajectory_exports(const odometry::OdometrySnapshot& snapshot, const std::string& dir) {
-  if (!fs::exists(dir + "/trajectory.tum")) io::write_tum(dir + "/trajectory.tum", snapshot.trajectory);
-  if (!fs::exists(dir + "/trajectory.kitti")) io::write_kitti(dir + "/trajectory.kitti", snapshot.trajectory);
+  const common::Trajectory trajectory = snapshot.trajectory.to_vector();
+  if (!fs::exists(dir + "/trajectory.tum")) io::write_tum(dir + "/trajectory.tum", trajectory);
+  if (!fs::exists(dir + "/trajectory.kitti")) io::write_kitti(dir + "/trajectory.kitti", trajectory);
   const std::string gt = dir + "/groundtruth.tum";
   if (fs::is_regular_file(gt) && !fs::exists(dir + "/groundtruth_xy.json"))
     io::write_file_atomically(dir + "/groundtruth_xy.json", xy_polyline_json(io::read_tum(gt), 2000));

@@ -74,11 +74,12 @@ std::string encode_snapshot(const odometry::OdometrySnapshot& s) {
   w.put<std::int64_t>(s.stamp);
   w.put<std::int64_t>(s.scans_processed);
   w.put<std::int32_t>(static_cast<std::int32_t>(s.health));
-  w.poses(s.trajectory);
-  w.poses(s.keyframes);
+  w.poses(s.trajectory.to_vector());
+  w.poses(s.keyframes.to_vector());
   w.put<std::uint64_t>(s.map_points.size());
-  for (const auto& p : s.map_points)
+  s.map_points.for_each([&w](const common::Point& p) {
     for (float v : {p.x(), p.y(), p.z()}) w.put<float>(v);
+  });
   return w.out_;
 }
 
@@ -95,12 +96,12 @@ odometry::OdometrySnapshot decode_snapshot(const std::string& bytes, const std::
   if (health < 0 || health > static_cast<int>(odometry::Health::kFailed))
     throw std::runtime_error(source + ": bad health value");
   s.health = static_cast<odometry::Health>(health);
-  s.trajectory = r.poses();
-  s.keyframes = r.poses();
-  s.map_points.resize(r.count(12));
-  for (auto& p : s.map_points) {
+  s.trajectory = common::PoseChunks(r.poses());
+  s.keyframes = common::PoseChunks(r.poses());
+  const std::size_t points = r.count(12);
+  for (std::size_t i = 0; i < points; ++i) {
     const float x = r.get<float>(), y = r.get<float>(), z = r.get<float>();
-    p = Eigen::Vector3f(x, y, z);
+    s.map_points.push_back(common::Point(x, y, z));
   }
   if (!r.at_end()) throw std::runtime_error(source + ": trailing bytes in snapshot");
   s.state.stamp = s.stamp;

@@ -32,12 +32,15 @@ std::string as_string(const std::vector<std::uint8_t>& bytes) {
 
 render::Scene scene_from_snapshot(const odometry::OdometrySnapshot& snapshot) {
   render::Scene scene;
-  scene.points = snapshot.map_points;
+  scene.points.reserve(snapshot.map_points.size());
+  snapshot.map_points.for_each([&scene](const common::Point& p) { scene.points.push_back(p); });
   scene.trajectory.points.reserve(snapshot.trajectory.size());
-  for (const auto& p : snapshot.trajectory) scene.trajectory.points.push_back(p.T_world_imu.translation());
+  snapshot.trajectory.for_each(
+      [&scene](const common::StampedPose& p) { scene.trajectory.points.push_back(p.T_world_imu.translation()); });
   if (!snapshot.trajectory.empty()) scene.current_pose = snapshot.trajectory.back().T_world_imu;
   const Eigen::Isometry3d T_bc = T_imu_cam();
-  for (const auto& k : snapshot.keyframes) scene.keyframes.push_back(k.T_world_imu * T_bc);
+  snapshot.keyframes.for_each(
+      [&](const common::StampedPose& k) { scene.keyframes.push_back(k.T_world_imu * T_bc); });
   return scene;
 }
 

@@ -79,7 +79,10 @@ int run_run(const Args& args) {
             << common::choice_name(map::kMapStructureNames, cfg.estimator.lio.map_structure) << "\n";
 
   ProgressPrinter progress;
-  const runner::RunResult r = runner::run_estimator(*in.source, cfg.estimator, cameras, &progress, in.span);
+  runner::ScanRowsFile scan_rows(a.out);
+  const runner::RunResult r =
+      runner::run_estimator(*in.source, cfg.estimator, cameras, &progress, in.span, &scan_rows);
+  scan_rows.close();
   const runner::RunArtifacts written = runner::write_run_artifacts(a.out, r, in.ground_truth);
   std::fprintf(stderr, "emvlio run: %lld scans in %.2f s (input %.2f s), real-time factor %.2f, health %s\n",
                static_cast<long long>(r.counters.scans_processed), r.estimator_wall_s,

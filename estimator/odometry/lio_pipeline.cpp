@@ -116,12 +116,6 @@ MatchVerdict LioPipeline::judge(const registration::ScanMatchResult& match,
   return v;
 }
 
-std::vector<common::StampedPose> LioPipeline::keyframe_poses() const {
-  std::vector<common::StampedPose> out;
-  for (const auto& kf : map_.keyframes()) out.push_back({kf.stamp, kf.T_world_imu});
-  return out;
-}
-
 double LioPipeline::map_worker_cpu_ms() const {
   const std::int64_t ns = map_.planar_map().background_cpu_ns() + map_.edge_map().background_cpu_ns();
   return 1e-6 * static_cast<double>(ns);

@@ -90,7 +90,10 @@ class LioPipeline {
   const common::LidarScan& deskewed() const { return frontend_.deskewed(); }
   // Every map point (world frame), for map.pcd.
   common::PointVector map_points() const { return map_.all_points(); }
-  std::vector<common::StampedPose> keyframe_poses() const;
+  std::size_t keyframe_count() const { return map_.keyframes().size(); }
+  // Points and bytes held by the scan-matching maps (both feature kinds).
+  std::size_t map_size() const { return map_.planar_map().size() + map_.edge_map().size(); }
+  std::size_t map_bytes() const { return map_.planar_map().memory_bytes() + map_.edge_map().memory_bytes(); }
   // CPU time [ms] of the maps' own threads so far (the ikd-Tree's rebuild worker).
   double map_worker_cpu_ms() const;
 

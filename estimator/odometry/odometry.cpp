@@ -219,12 +219,25 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   s->health = health_;
   s->state = state_;
   if (params_.lio.snapshot.keep_trajectory) s->trajectory = record_.trajectory().poses();
-  s->keyframes = lio_.keyframe_poses();
-  const common::PointVector& sample = record_.map().points();
-  s->map_points.assign(sample.begin(), sample.end());
+  s->keyframes = record_.keyframes().poses();
+  s->map_points = record_.map().points();  // these copies share all but the open chunk
   s->stage_timings = record_.stage_stats().summaries();
   if (visual_) s->cameras = visual_->health();
   return s;
+}
+
+}  // namespace emvlio::odometry
+
+namespace emvlio::odometry {
+
+MemoryFootprint Odometry::footprint() const {
+  MemoryFootprint f;
+  f.map_points = lio_.map_size();
+  f.map_bytes = lio_.map_bytes();
+  f.keyframes = lio_.keyframe_count();
+  f.map_sample_points = record_.map().points().size();
+  f.trajectory_sample_poses = record_.trajectory().size();
+  return f;
 }
 
 }  // namespace emvlio::odometry

@@ -22,6 +22,14 @@
 
 namespace emvlio::odometry {
 
+struct MemoryFootprint {
+  std::size_t map_points = 0;         // in the scan-matching maps
+  std::size_t map_bytes = 0;          // their own estimate of what they hold
+  std::size_t keyframes = 0;
+  std::size_t map_sample_points = 0;  // the snapshot's map sample
+  std::size_t trajectory_sample_poses = 0;
+};
+
 class Odometry {
  public:
   // `cameras` are the rig cameras this run uses (empty: LIO only). With cameras, images go
@@ -51,6 +59,8 @@ class Odometry {
   double frontend_worker_cpu_ms() const { return visual_ ? visual_->worker_cpu_ms() : 0.0; }
   // Every map point (world frame), for map.pcd.
   common::PointVector map_points() const { return lio_.map_points(); }
+  // What the estimator holds now, for soak measurements.
+  MemoryFootprint footprint() const;
   // Per-camera statistics of the visual frontend (empty without cameras).
   std::vector<CameraRunStats> camera_stats() const;
   // The newest frame set's observations, or nullptr without cameras.

@@ -28,7 +28,7 @@ struct HealthParams {
 // What the snapshots carry, bounded so that building one costs the same after an hour as
 // after a minute: a voxel sample of everything mapped (first point per voxel; the voxel
 // doubles whenever the sample would exceed max_map_points) and an evenly decimated
-// trajectory of at most max_trajectory_poses (plus the newest).
+// trajectory of at most max_trajectory_poses (plus the newest); the keyframe poses the same.
 struct SnapshotParams {
   int max_map_points = 200000;
   double map_voxel_m = 0.2;

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "estimator/common/nav_state.hpp"
+#include "estimator/common/shared_chunks.hpp"
 
 namespace emvlio::odometry {
 
@@ -45,9 +46,10 @@ struct OdometrySnapshot {
   std::int64_t scans_processed = 0;
   Health health = Health::kInitializing;
   common::NavState state;               // newest estimate
-  std::vector<common::StampedPose> trajectory;  // IMU-frame poses at every scan end
-  std::vector<common::StampedPose> keyframes;
-  std::vector<Eigen::Vector3f> map_points;      // world frame, possibly decimated
+  // Shared chunks: a snapshot shares what earlier ones hold (common/shared_chunks.hpp).
+  common::PoseChunks trajectory;   // IMU-frame poses at scan ends, decimated
+  common::PoseChunks keyframes;    // decimated the same way
+  common::PointChunks map_points;  // world frame, a voxel sample
   std::map<std::string, StageTiming> stage_timings;
   std::vector<CameraHealth> cameras;
 };

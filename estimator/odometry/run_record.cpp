@@ -15,14 +15,14 @@ void TrajectorySample::add(const common::StampedPose& pose) {
   if (added_++ % static_cast<std::int64_t>(stride_) != 0) return;
   kept_.push_back(pose);
   if (kept_.size() < capacity_) return;
-  std::size_t w = 0;
-  for (std::size_t r = 0; r < kept_.size(); r += 2) kept_[w++] = kept_[r];
-  kept_.resize(w);
+  const common::PoseChunks::Chunk all = kept_.to_vector();
+  kept_.clear();
+  for (std::size_t r = 0; r < all.size(); r += 2) kept_.push_back(all[r]);
   stride_ *= 2;
 }
 
-std::vector<common::StampedPose> TrajectorySample::poses() const {
-  std::vector<common::StampedPose> out = kept_;
+common::PoseChunks TrajectorySample::poses() const {
+  common::PoseChunks out = kept_;
   if (added_ > 0 && (out.empty() || out.back().stamp != newest_.stamp)) out.push_back(newest_);
   return out;
 }
@@ -39,8 +39,8 @@ bool MapSample::insert(const common::Point& p) {
 
 void MapSample::coarsen() {
   voxel_m_ *= 2.0;
-  common::PointVector old;
-  old.swap(points_);
+  const common::PointVector old = points_.to_vector();
+  points_.clear();
   occupied_.clear();
   for (const auto& p : old) insert(p);
 }
@@ -51,7 +51,9 @@ void MapSample::add(const common::PointVector& world_points) {
 }
 
 RunRecord::RunRecord(const RunRecordParams& params)
-    : trajectory_(params.max_trajectory_poses), map_(params.map_voxel_m, params.max_map_points) {}
+    : trajectory_(params.max_trajectory_poses),
+      keyframes_(params.max_trajectory_poses),
+      map_(params.map_voxel_m, params.max_map_points) {}
 
 namespace {
 // The stages of stats.json and the snapshot, and the ScanReport field each one samples.
@@ -74,6 +76,7 @@ constexpr std::pair<const char*, double ScanReport::*> kStageFields[] = {
 
 void RunRecord::add(const ScanReport& report) {
   trajectory_.add({report.stamp, report.T_world_imu});
+  if (report.keyframe) keyframes_.add({report.stamp, report.T_world_imu});
   for (const auto& [stage, field] : kStageFields) stages_.add(stage, report.*field);
   newest_stamp_ = report.stamp;
   ++counters_.scans_processed;

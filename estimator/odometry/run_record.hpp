@@ -9,6 +9,7 @@
 
 #include "estimator/common/nav_state.hpp"
 #include "estimator/common/point.hpp"
+#include "estimator/common/shared_chunks.hpp"
 #include "estimator/map/voxel.hpp"
 #include "estimator/odometry/scan_report.hpp"
 #include "estimator/odometry/stage_stats.hpp"
@@ -21,15 +22,17 @@ class TrajectorySample {
  public:
   explicit TrajectorySample(std::size_t capacity);
   void add(const common::StampedPose& pose);
-  // The kept poses in time order, ending with the newest one added.
-  std::vector<common::StampedPose> poses() const;
+  // The kept poses in time order, ending with the newest one added (a copy that shares all
+  // but the open chunk: its cost does not depend on how many poses are kept).
+  common::PoseChunks poses() const;
   std::size_t stride() const { return stride_; }
+  std::size_t size() const { return kept_.size(); }
 
  private:
   std::size_t capacity_;
   std::size_t stride_ = 1;
   std::int64_t added_ = 0;
-  std::vector<common::StampedPose> kept_;
+  common::PoseChunks kept_;
   common::StampedPose newest_;
 };
 
@@ -39,7 +42,7 @@ class MapSample {
  public:
   MapSample(double voxel_m, std::size_t capacity);
   void add(const common::PointVector& world_points);
-  const common::PointVector& points() const { return points_; }
+  const common::PointChunks& points() const { return points_; }
   double voxel_m() const { return voxel_m_; }
 
  private:
@@ -48,7 +51,7 @@ class MapSample {
 
   double voxel_m_;
   std::size_t capacity_;
-  common::PointVector points_;
+  common::PointChunks points_;
   std::unordered_set<map::VoxelKey, map::VoxelKeyHash> occupied_;
 };
 
@@ -71,6 +74,7 @@ class RunRecord {
   const OdometryCounters& counters() const { return counters_; }
   const StageStats& stage_stats() const { return stages_; }
   const TrajectorySample& trajectory() const { return trajectory_; }
+  const TrajectorySample& keyframes() const { return keyframes_; }
   const MapSample& map() const { return map_; }
   std::uint64_t version() const { return version_; }
   common::Timestamp newest_stamp() const { return newest_stamp_; }
@@ -79,6 +83,7 @@ class RunRecord {
   OdometryCounters counters_;
   StageStats stages_;
   TrajectorySample trajectory_;
+  TrajectorySample keyframes_;  // the keyframe poses, decimated like the trajectory
   MapSample map_;
   std::uint64_t version_ = 0;
   common::Timestamp newest_stamp_ = 0;

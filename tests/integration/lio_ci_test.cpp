@@ -18,18 +18,13 @@ void expect_good_run(const LioScenarioRun& r, const std::string& name) {
               name.c_str(), static_cast<long long>(c.scans_processed), r.evaluation.ape.rmse,
               r.evaluation.ape.max, r.evaluation.rpe.rmse, static_cast<long long>(c.scans_degraded),
               r.run.real_time_factor);
-  auto mean = [&r](double (*f)(const runner::ScanRow&)) {
-    return runner::mean_over_scans(r.run.scans, f, true);
-  };
+  const runner::PerScanStats& per_scan = r.run.per_scan;
   std::printf("  per matched scan: points %.0f -> %.0f after noise removal, %.0f edges, %.0f planar, "
               "%.1f iterations, %.1f NNS calls, %.0f kNN queries\n",
-              mean([](const runner::ScanRow& s) { return double(s.points_before_noise_removal); }),
-              mean([](const runner::ScanRow& s) { return double(s.points_after_noise_removal); }),
-              mean([](const runner::ScanRow& s) { return double(s.edge_points); }),
-              mean([](const runner::ScanRow& s) { return double(s.planar_points); }),
-              mean([](const runner::ScanRow& s) { return double(s.iterations); }),
-              mean([](const runner::ScanRow& s) { return double(s.nns_calls); }),
-              mean([](const runner::ScanRow& s) { return double(s.knn_queries); }));
+              per_scan.mean("matched.points_before_noise_removal"),
+              per_scan.mean("matched.points_after_noise_removal"), per_scan.mean("matched.edge_points"),
+              per_scan.mean("matched.planar_points"), per_scan.mean("iterations"), per_scan.mean("nns_calls"),
+              per_scan.mean("knn_queries"));
   for (const auto& [stage, t] : r.run.stages)
     std::printf("  %-20s median %7.2f ms  p95 %7.2f ms\n", stage.c_str(), t.median_ms, t.p95_ms);
   EXPECT_GT(c.scans_processed, 50);

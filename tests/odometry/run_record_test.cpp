@@ -26,7 +26,7 @@ TEST(TrajectorySample, BoundedEvenlySpacedEndingWithTheNewest) {
     TrajectorySample t(capacity);
     for (std::int64_t n = 1; n <= 5000; ++n) {
       t.add(pose_number(n - 1));
-      const auto poses = t.poses();
+      const auto poses = t.poses().to_vector();
       ASSERT_LE(poses.size(), capacity + 1) << n;
       ASSERT_EQ(poses.front().stamp, 0);
       ASSERT_EQ(poses.back().stamp, n - 1);  // the newest is always there
@@ -54,7 +54,7 @@ TEST(MapSample, OnePointPerVoxelAndCappedByCoarsening) {
   // No two kept points share a voxel of the final size, and each came from the input.
   std::set<std::tuple<long, long, long>> voxels;
   const double v = sample.voxel_m();
-  for (const auto& p : sample.points()) {
+  for (const auto& p : sample.points().to_vector()) {
     const auto key = std::make_tuple(std::lround(std::floor(p.x() / v)), std::lround(std::floor(p.y() / v)),
                                      std::lround(std::floor(p.z() / v)));
     EXPECT_TRUE(voxels.insert(key).second);
@@ -66,6 +66,24 @@ TEST(MapSample, OnePointPerVoxelAndCappedByCoarsening) {
                                      std::lround(std::floor(p.z() / v)));
     ASSERT_TRUE(voxels.count(key)) << p.transpose();
   }
+}
+
+// The snapshot's keyframes come from the record: only keyframe scans, decimated to the cap.
+TEST(RunRecord, KeyframePosesAreTheKeyframeScansWithinTheCap) {
+  RunRecordParams params;
+  params.max_trajectory_poses = 16;
+  RunRecord record(params);
+  for (std::int64_t i = 0; i < 1000; ++i) {
+    ScanReport r;
+    r.stamp = i;
+    r.keyframe = i % 3 == 0;
+    record.add(r);
+  }
+  const auto keyframes = record.keyframes().poses().to_vector();
+  ASSERT_LE(keyframes.size(), 17u);
+  ASSERT_GE(keyframes.size(), 8u);
+  for (const auto& k : keyframes) EXPECT_EQ(k.stamp % 3, 0) << k.stamp;
+  EXPECT_EQ(keyframes.back().stamp, 999);
 }
 
 TEST(MapSample, SamePointsTwiceAddNothing) {

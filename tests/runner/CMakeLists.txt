@@ -1,3 +1,3 @@
 emvlio_add_test(emvlio_runner_tests
-  SOURCES run_config_test.cpp
-  LIBS emvlio_runner)
+  SOURCES run_config_test.cpp run_loop_test.cpp
+  LIBS emvlio_runner nlohmann_json::nlohmann_json)

@@ -90,6 +90,7 @@ TEST(CliServerParity, NewerCollegeBagWithoutCamerasGivesIdenticalResults) {
   EXPECT_EQ(artifact(cli, job, "evaluation.json"), cli_eval);
   EXPECT_EQ(artifact(cli, job, "trajectory.tum"), slurp(dir + "/cli/trajectory.tum"));
   EXPECT_EQ(artifact(cli, job, "map.pcd"), slurp(dir + "/cli/map.pcd"));
+  EXPECT_EQ(artifact(cli, job, "scans.jsonl"), slurp(dir + "/cli/scans.jsonl"));
   EXPECT_EQ(key_paths(artifact(cli, job, "stats.json")), key_paths(slurp(dir + "/cli/stats.json")));
   // Both evaluated against the ground truth moved to the IMU frame, not the bag's base-frame
   // file as it is (the old server's mistake: SE(3) alignment hides most of the 180 degree

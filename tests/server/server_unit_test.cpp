@@ -75,13 +75,13 @@ TEST(ServerUnit, SnapshotFileRoundTripsExactly) {
   p.stamp = 5;
   p.T_world_imu.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   p.T_world_imu.translation() = Eigen::Vector3d(1.1, -2.2, 3.3);
-  s.trajectory = {p, p};
-  s.keyframes = {p};
-  s.map_points = {{1.f, 2.f, 3.f}, {-4.f, 5.5f, 0.25f}};
+  s.trajectory = common::PoseChunks(common::Trajectory{p, p});
+  s.keyframes = common::PoseChunks(common::Trajectory{p});
+  s.map_points = common::PointChunks(common::PointVector{{1.f, 2.f, 3.f}, {-4.f, 5.5f, 0.25f}});
   const std::string bytes = encode_snapshot(s);
   const auto d = decode_snapshot(bytes, "x");
   EXPECT_EQ(encode_snapshot(d), bytes);
-  EXPECT_EQ(d.trajectory[1].T_world_imu.matrix(), p.T_world_imu.matrix());
+  EXPECT_EQ(d.trajectory.to_vector()[1].T_world_imu.matrix(), p.T_world_imu.matrix());
   EXPECT_EQ(d.health, odometry::Health::kDegraded);
   EXPECT_THROW(decode_snapshot(bytes.substr(0, bytes.size() - 1), "x"), std::runtime_error);
   EXPECT_THROW(decode_snapshot("garbage", "x"), std::runtime_error);

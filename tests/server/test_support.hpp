@@ -44,7 +44,7 @@ class FakeRunner : public JobRunner {
       const double a = 0.3 * k;
       pose.T_world_imu.translation() = Eigen::Vector3d(5 * std::cos(a), 5 * std::sin(a), 0.1 * k);
       next->trajectory.push_back(pose);
-      next->map_points.emplace_back(static_cast<float>(k), 1.f, 0.5f);
+      next->map_points.push_back(common::Point(static_cast<float>(k), 1.f, 0.5f));
       next->scans_processed = k + 1;
       next->stamp = pose.stamp;
       next->health = k < 2 ? odometry::Health::kInitializing : odometry::Health::kOk;

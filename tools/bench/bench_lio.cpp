@@ -73,13 +73,9 @@ MethodResult run_method(const Method& m, const runner::RunConfig& base,
   const runner::RunResult r = runner::run_estimator(*source, params, {});
   MethodResult out;
   out.method = m;
-  out.points = runner::mean_over_scans(
-      r.scans, [](const runner::ScanRow& s) { return double(s.edge_points + s.planar_points); },
-      true);
-  out.iterations = runner::mean_over_scans(
-      r.scans, [](const runner::ScanRow& s) { return double(s.iterations); }, true);
-  out.nns_calls = runner::mean_over_scans(
-      r.scans, [](const runner::ScanRow& s) { return double(s.nns_calls); }, true);
+  out.points = r.per_scan.mean("matched.features");
+  out.iterations = r.per_scan.mean("iterations");
+  out.nns_calls = r.per_scan.mean("nns_calls");
   out.prehandle = median(r, "prehandle");
   out.nns = median(r, "nns");
   out.keyframe = median(r, "keyframe_extraction");

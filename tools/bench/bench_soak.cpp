@@ -7,9 +7,11 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <malloc.h>
 #include <string>
 #include <vector>
 
+#include "estimator/eval/evaluation.hpp"
 #include "runner/run_config.hpp"
 #include "runner/run_input.hpp"
 #include "runner/run_loop.hpp"
@@ -29,8 +31,15 @@ double rss_mb() {
 
 struct Checkpoint {
   double sensor_s = 0, snapshot_ms = 0, rss_mb = 0;
+  double heap_mb = 0;  // allocated and in use (malloc's own count), against RSS
   std::size_t map_points = 0, trajectory_poses = 0, keyframes = 0;
+  odometry::MemoryFootprint footprint;
 };
+
+double heap_in_use_mb() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
+}
 
 class SoakObserver : public runner::RunObserver {
  public:
@@ -45,13 +54,17 @@ class SoakObserver : public runner::RunObserver {
     const auto snap = odo.snapshot();
     c.snapshot_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     c.rss_mb = rss_mb();
+    c.heap_mb = heap_in_use_mb();
+    c.footprint = odo.footprint();
     c.map_points = snap->map_points.size();
     c.trajectory_poses = snap->trajectory.size();
     c.keyframes = snap->keyframes.size();
     checkpoints.push_back(c);
-    std::fprintf(stderr, "bench soak: t %7.0f s  snapshot %6.2f ms  RSS %7.1f MB  map %zu  poses %zu  health %s\n",
-                 c.sensor_s, c.snapshot_ms, c.rss_mb, c.map_points, c.trajectory_poses,
-                 odometry::health_name(p.health));
+    std::fprintf(stderr,
+                 "bench soak: t %7.0f s  snapshot %6.2f ms  RSS %7.1f MB  heap %7.1f MB  sample %zu  poses %zu"
+                 "  keyframes %zu  map %zu pts %.1f MB  health %s\n",
+                 c.sensor_s, c.snapshot_ms, c.rss_mb, c.heap_mb, c.map_points, c.trajectory_poses, c.keyframes,
+                 c.footprint.map_points, c.footprint.map_bytes / 1048576.0, odometry::health_name(p.health));
   }
   std::vector<Checkpoint> checkpoints;
 
@@ -101,6 +114,16 @@ int run_bench_soak(const Args& args) {
   std::printf("\nsoak on %s, %.0f s of data, %lld scans, final health %s, CPU real-time factor %.2f\n",
               scenario.c_str(), r.data_duration_s, static_cast<long long>(r.counters.scans_processed),
               odometry::health_name(r.final_health), r.cpu_real_time_factor);
+  if (in.ground_truth.size() >= 3 && r.trajectory.size() >= 3) {
+    // The scan-matching map grows where the estimate drifts: the drift says how much it may.
+    const eval::EvaluationResult e = eval::evaluate(in.ground_truth, r.trajectory);
+    std::printf("APE RMSE %.3f m, max %.3f m over the run (SE(3)-aligned)\n", e.ape.rmse, e.ape.max);
+  }
+  if (!observer.checkpoints.empty()) {
+    const odometry::MemoryFootprint& f = observer.checkpoints.back().footprint;
+    std::printf("at the end: scan-matching map %zu points (%.1f MB), %zu keyframes, map sample %zu points\n",
+                f.map_points, f.map_bytes / 1048576.0, f.keyframes, f.map_sample_points);
+  }
   std::printf("| window | snapshot build ms (median) | RSS MB (median) |\n|---|---|---|\n");
   std::printf("| around %.0f s | %.2f | %.1f |\n", early_s, early.first, early.second);
   std::printf("| last %.0f s | %.2f | %.1f |\n", 8 * every_s, late.first, late.second);
