@@ -71,7 +71,8 @@ class SharedChunks {
   std::size_t size_ = 0;
 };
 
-using PointChunks = SharedChunks<Point, 8192, Eigen::aligned_allocator<Point>>;
-using PoseChunks = SharedChunks<StampedPose, 256>;
+// Small chunks: a copy clones at most one (12 KB of points, 8.7 KB of poses) and shares the rest.
+using PointChunks = SharedChunks<Point, 1024, Eigen::aligned_allocator<Point>>;
+using PoseChunks = SharedChunks<StampedPose, 64>;
 
 }  // namespace emvlio::common

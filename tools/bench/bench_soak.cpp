@@ -41,6 +41,12 @@ double heap_in_use_mb() {
   return static_cast<double>(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
 }
 
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
 class SoakObserver : public runner::RunObserver {
  public:
   explicit SoakObserver(double every_s) : every_s_(every_s) {}
@@ -50,9 +56,16 @@ class SoakObserver : public runner::RunObserver {
     next_s_ += every_s_;
     Checkpoint c;
     c.sensor_s = p.sensor_time_s;
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto snap = odo.snapshot();
-    c.snapshot_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    // The median of five builds: one build is tens of microseconds, less than a scheduler tick.
+    std::vector<double> ms;
+    std::shared_ptr<const odometry::OdometrySnapshot> snap;
+    for (int i = 0; i < 5; ++i) {
+      snap.reset();
+      const auto t0 = std::chrono::steady_clock::now();
+      snap = odo.snapshot();
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    c.snapshot_ms = median_of(ms);
     c.rss_mb = rss_mb();
     c.heap_mb = heap_in_use_mb();
     c.footprint = odo.footprint();
@@ -72,12 +85,6 @@ class SoakObserver : public runner::RunObserver {
   double every_s_;
   double next_s_ = 0.0;
 };
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 // Median snapshot time and RSS over the checkpoints within [from, to] s.
 std::pair<double, double> window(const std::vector<Checkpoint>& cs, double from, double to) {
