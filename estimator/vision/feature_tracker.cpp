@@ -4,10 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
+
+#include "estimator/vision/affine_anchor.hpp"
 
 namespace emvlio::vision {
 
@@ -16,6 +19,7 @@ struct FeatureTracker::Images {
   cv::Mat grey;                      // this frame, owned (the pyramid may point into it)
   std::vector<cv::Mat> pyramid;      // this frame's KLT pyramid (with derivatives)
   std::vector<cv::Mat> previous;     // the previous frame's
+  std::unordered_map<FeatureId, AffineAnchor> anchors;  // per live track (affine refinement)
 };
 
 namespace {
@@ -59,6 +63,7 @@ void FeatureTracker::reset() {
   previous_.clear();
   images_->previous.clear();
   images_->pyramid.clear();
+  images_->anchors.clear();
 }
 
 namespace {
@@ -113,6 +118,7 @@ TrackResult FeatureTracker::track(const common::CameraImage& image) {
   TrackResult result;
   if (!previous_.empty() && !im.previous.empty()) track_previous(image.stamp, result);
   detect_new(result);
+  if (params_.affine_refinement) update_anchors(result);
   previous_ = result.features;
   previous_stamp_ = image.stamp;
   return result;
@@ -135,6 +141,7 @@ void FeatureTracker::track_previous(common::Timestamp stamp, TrackResult& r) {
     if (verdict[i] != 0) continue;
     Feature f = previous_[i];
     f.pixel = Eigen::Vector2d(moved[i].x, moved[i].y);
+    if (params_.affine_refinement && (f.track_length + f.id) % params_.affine_every_frames == 0) refine(f, r);
     const UnprojectResult ray = model_.unproject(f.pixel);
     if (!ray.converged) { ++r.lost_klt; continue; }
     f.bearing = ray.bearing;
@@ -150,6 +157,35 @@ void FeatureTracker::track_previous(common::Timestamp stamp, TrackResult& r) {
     if (keep[i]) r.features.push_back(after[i]);
     else ++r.lost_ransac;
   }
+}
+
+AffineRefineParams FeatureTracker::affine_params() const {
+  AffineRefineParams a;
+  a.patch_px = params_.affine_patch_px;
+  a.min_correlation = params_.affine_min_correlation;
+  a.max_shift_px = params_.affine_max_shift_px;
+  return a;
+}
+
+// Re-aligns a KLT position to the track's first patch (affine_anchor.hpp).
+void FeatureTracker::refine(Feature& f, TrackResult& r) {
+  const auto it = images_->anchors.find(f.id);
+  if (it == images_->anchors.end()) return;
+  const std::optional<cv::Point2f> at = refine_affine(images_->grey, to_cv(f.pixel), it->second, affine_params());
+  if (at) f.pixel = Eigen::Vector2d(at->x, at->y);
+  else ++r.affine_refused;
+}
+
+// Anchors for the new tracks, none for the lost ones.
+void FeatureTracker::update_anchors(const TrackResult& r) {
+  std::unordered_map<FeatureId, AffineAnchor> next;
+  next.reserve(r.features.size());
+  for (const Feature& f : r.features) {
+    auto it = images_->anchors.find(f.id);
+    if (it != images_->anchors.end()) next.emplace(f.id, std::move(it->second));
+    else next.emplace(f.id, make_anchor(images_->grey, to_cv(f.pixel), affine_params()));
+  }
+  images_->anchors = std::move(next);
 }
 
 std::vector<bool> FeatureTracker::epipolar_inliers(const std::vector<Feature>& before,

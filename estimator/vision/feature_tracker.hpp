@@ -21,6 +21,8 @@ using Rect = Rect_<int>;
 
 namespace emvlio::vision {
 
+struct AffineRefineParams;  // affine_anchor.hpp
+
 struct TrackResult {
   std::vector<Feature> features;  // tracked ones first (oldest first), then the new corners
   int tracked = 0;                // carried over from the previous frame
@@ -28,6 +30,7 @@ struct TrackResult {
   int lost_klt = 0;               // KLT failed or left the image
   int lost_forward_backward = 0;
   int lost_ransac = 0;
+  int affine_refused = 0;         // tracks whose affine re-alignment failed (KLT position kept)
 };
 
 class FeatureTracker {
@@ -59,6 +62,9 @@ class FeatureTracker {
   // Thins the tracks by the minimum-distance mask and refills with grid-equalized corners.
   void detect_new(TrackResult& r);
   void detect_in_cell(const cv::Rect& cell, int wanted, cv::Mat& mask, TrackResult& r);
+  AffineRefineParams affine_params() const;
+  void refine(Feature& f, TrackResult& r);
+  void update_anchors(const TrackResult& r);
 
   CameraModel model_;
   std::uint32_t camera_index_;

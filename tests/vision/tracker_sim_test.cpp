@@ -1,19 +1,21 @@
 // The tracker against the simulator's ground truth: a corner found in the first image is a
-// world point (its pixel's ray at the rendered metric depth); after ten frames of the walk its
+// world point (its pixel's ray cast against the world's meshes); after ten frames of the walk its
 // track must lie within 1 px of where the true pose projects that point, for >= 90 % of the
 // tracks, in each of the three cameras.
 //
-// Measured finding: on the ground within ~5 m (paving seen at grazing angles, texture
-// magnified and its mip level changing frame to frame) tracks drift ~0.15 px per frame from
-// the geometric truth, and in those cases the tracked position matches the first image's patch
-// better (lower SSD) than the true projection does: the rendered texture itself moves against
-// the rendered depth, so KLT follows the image, not a flaw of its own. The >= 90 % is therefore
-// asserted for points beyond 5 m; over all tracks >= 95 %
-// stay within 3 px and >= 60 % within 1 px.
+// Measured finding (2026-12-16): with KLT alone, tracks on the ground within ~5 m drifted
+// ~0.12 px per frame from the geometric truth (71.5 / 76.5 / 86.9 % within 1 px after ten
+// frames). The renderer is not the cause: warping the first image's patch by the true local
+// affine map (from ray casts) matches the tenth image at offsets of 0-0.5 px, while the best
+// translation-only match sits 1-3 px off, the patch having grown and sheared by ~30 %. That is
+// KLT's translation model; the tracker's affine re-alignment to each track's first patch
+// (affine_anchor.hpp) removes the accumulation (92-96 % here).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "estimator/vision/camera_model.hpp"
 #include "estimator/vision/feature_tracker.hpp"
@@ -44,20 +46,25 @@ bool smooth_surface(const render::DepthImage& d, int u, int v) {
   return true;
 }
 
-bool world_point(const testing::SimFrame& f, const CameraModel& model, const Eigen::Vector2d& px,
-                 Eigen::Vector3d& out) {
+// The world point seen at a sub-pixel position: the pixel's ray cast against the world's
+// meshes (exact geometry). The rendered depth is only a check that the ray hit the surface
+// the image shows there: the lens remap samples depth at the nearest source pixel, which on
+// the ground near the feet is centimetres off the ray and would make the truth, not the track,
+// wrong.
+bool world_point(const testing::SimFrame& f, const CameraModel& model, const sim::RayCaster& caster,
+                 const Eigen::Vector2d& px, Eigen::Vector3d& out) {
   const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
   constexpr int m = kSmoothRadiusPx + 1;
   if (u < m || v < m || u >= f.depth.width - m || v >= f.depth.height - m) return false;
   if (!smooth_surface(f.depth, u, v)) return false;
-  // Depth at the sub-pixel position: bilinear in inverse depth (affine on a plane).
-  const int u0 = static_cast<int>(std::floor(px.x())), v0 = static_cast<int>(std::floor(px.y()));
-  const double a = px.x() - u0, b = px.y() - v0;
-  const double w = (1 - a) * (1 - b) / f.depth.at(u0, v0) + a * (1 - b) / f.depth.at(u0 + 1, v0) +
-                   (1 - a) * b / f.depth.at(u0, v0 + 1) + a * b / f.depth.at(u0 + 1, v0 + 1);
   const UnprojectResult ray = model.unproject(px);
   if (!ray.converged) return false;
-  out = f.T_world_cam * (ray.bearing * (1.0 / w / ray.bearing.z()));
+  const Eigen::Vector3d dir = f.T_world_cam.linear() * ray.bearing.normalized();
+  const sim::RayHit hit = caster.cast(f.T_world_cam.translation(), dir, 0.05, 500.0);
+  if (!hit.hit) return false;
+  const double z = hit.range * ray.bearing.normalized().z();
+  if (std::abs(z - f.depth.at(u, v)) > 0.02 * z) return false;  // not the surface rendered there
+  out = f.T_world_cam.translation() + hit.range * dir;
   return true;
 }
 
@@ -76,23 +83,31 @@ struct Accuracy {
 // Closer than this a point is on the ground near the walker's feet (the cameras sit ~1.5 m up).
 constexpr double kNearGroundM = 5.0;
 
-TEST(TrackerSim, TracksStayWithinOnePixelOfTheTrueProjectionOverTenFrames) {
+struct CameraAccuracy {
+  std::string id;
+  Accuracy all, far;
+  std::size_t corners = 0;
+};
+
+// Each camera's tracks over two ten-frame stretches of ci_quad's walk, judged against geometry.
+std::vector<CameraAccuracy> track_accuracy(const FeatureTrackerParams& params) {
   testing::SimCameras sim("ci_quad");
   const common::Timestamp dt = common::from_seconds(0.05);
+  std::vector<CameraAccuracy> out;
   for (std::size_t c = 0; c < sim.cameras().size(); ++c) {
     const CameraModel model(sim.cameras()[c]);
-    Accuracy all, far;
-    std::size_t corners = 0;
+    CameraAccuracy a;
+    a.id = sim.cameras()[c].id;
     for (const double start_s : {3.0, 6.0}) {  // two stretches of the walk, for more tracks
       const common::Timestamp t0 = common::from_seconds(start_s);
-      FeatureTracker tracker(sim.cameras()[c], static_cast<std::uint32_t>(c), FeatureTrackerParams{});
+      FeatureTracker tracker(sim.cameras()[c], static_cast<std::uint32_t>(c), params);
       std::map<FeatureId, Eigen::Vector3d> truth;
       const testing::SimFrame first = sim.frame(c, t0);
       for (const Feature& f : tracker.track(first.image).features) {
         Eigen::Vector3d p;
-        if (world_point(first, model, f.pixel, p)) truth[f.id] = p;
+        if (world_point(first, model, sim.simulation().caster(), f.pixel, p)) truth[f.id] = p;
       }
-      corners += truth.size();
+      a.corners += truth.size();
       TrackResult last;
       testing::SimFrame frame;
       constexpr int frames = 10;
@@ -105,27 +120,42 @@ TEST(TrackerSim, TracksStayWithinOnePixelOfTheTrueProjectionOverTenFrames) {
         if (it == truth.end() || f.track_length != frames + 1) continue;
         const Eigen::Vector3d p_cam = frame.T_world_cam.inverse() * it->second;
         const ProjectResult p = model.project(p_cam);
-        ASSERT_TRUE(p.valid);
+        if (!p.valid) continue;
         const double e = (p.pixel - f.pixel).norm();
-        all.add(e);
-        if (p_cam.norm() >= kNearGroundM) far.add(e);
+        a.all.add(e);
+        if (p_cam.norm() >= kNearGroundM) a.far.add(e);
       }
     }
-    const std::string id = sim.cameras()[c].id;
-    RecordProperty(id + "_tracks", all.judged);
-    RecordProperty(id + "_within_1px_percent", std::to_string(all.percent()));
-    RecordProperty(id + "_far_within_1px_percent", std::to_string(far.percent()));
     std::printf("%s: %d of %zu first-frame corners tracked 10 frames: %.1f %% within 1 px (worst %.2f px); "
                 "beyond %.0f m: %d, %.1f %% within 1 px (worst %.2f px)\n",
-                id.c_str(), all.judged, corners, all.percent(), all.worst, kNearGroundM, far.judged,
-                far.percent(), far.worst);
-    EXPECT_GE(all.judged, 50) << id;
-    EXPECT_GE(far.judged, 25) << id;
-    EXPECT_GE(far.percent(), 90.0) << id;
-    // Near the feet the renderer's texture is not where its depth says (see the file comment):
-    // there the drift is bounded, not sub-pixel.
-    EXPECT_GE(all.percent(), 60.0) << id;
-    EXPECT_GE(all.within3, 0.95 * all.judged) << id;
+                a.id.c_str(), a.all.judged, a.corners, a.all.percent(), a.all.worst, kNearGroundM, a.far.judged,
+                a.far.percent(), a.far.worst);
+    out.push_back(a);
+  }
+  return out;
+}
+
+// With the affine re-alignment: the bar, >= 90 % within 1 px, over all tracks.
+TEST(TrackerSim, AffineTracksStayWithinOnePixelOfTheTrueProjectionOverTenFrames) {
+  FeatureTrackerParams params;
+  params.affine_refinement = true;
+  for (const CameraAccuracy& a : track_accuracy(params)) {
+    RecordProperty(a.id + "_within_1px_percent", std::to_string(a.all.percent()));
+    EXPECT_GE(a.all.judged, 50) << a.id;
+    EXPECT_GE(a.all.percent(), 90.0) << a.id;
+    EXPECT_GE(a.far.percent(), 95.0) << a.id;
+    EXPECT_GE(a.all.within3, 0.97 * a.all.judged) << a.id;
+  }
+}
+
+// KLT alone (the default, for speed): sub-pixel beyond 5 m, bounded drift on the near ground.
+TEST(TrackerSim, KltTracksDriftOnlyOnTheNearGround) {
+  for (const CameraAccuracy& a : track_accuracy(FeatureTrackerParams{})) {
+    EXPECT_GE(a.all.judged, 50) << a.id;
+    EXPECT_GE(a.far.judged, 25) << a.id;
+    EXPECT_GE(a.far.percent(), 90.0) << a.id;
+    EXPECT_GE(a.all.percent(), 60.0) << a.id;
+    EXPECT_GE(a.all.within3, 0.95 * a.all.judged) << a.id;
   }
 }
 

@@ -62,9 +62,9 @@ int ping_pong(std::int64_t step) {
   return k < kFrames ? k : period - k;
 }
 
-void BM_TrackOneCamera(benchmark::State& state) {
+void track_one_camera(benchmark::State& state, const vision::FeatureTrackerParams& params) {
   const FrontendFrames& f = frames();
-  vision::FeatureTracker tracker(f.cameras[0], 0, vision::FeatureTrackerParams{});
+  vision::FeatureTracker tracker(f.cameras[0], 0, params);
   std::int64_t step = 0;
   double features = 0.0;
   for (auto _ : state) {
@@ -77,6 +77,15 @@ void BM_TrackOneCamera(benchmark::State& state) {
   }
   state.counters["features"] = features / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
+}
+
+void BM_TrackOneCamera(benchmark::State& state) { track_one_camera(state, vision::FeatureTrackerParams{}); }
+
+// The same with the tracker's affine re-alignment to each track's first patch.
+void BM_TrackOneCameraAffine(benchmark::State& state) {
+  vision::FeatureTrackerParams params;
+  params.affine_refinement = true;
+  track_one_camera(state, params);
 }
 
 void BM_TrackThreeCameras(benchmark::State& state) {
@@ -102,6 +111,7 @@ void BM_TrackThreeCameras(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TrackOneCamera)->Name("frontend/track_one_camera")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackOneCameraAffine)->Name("frontend/track_one_camera_affine")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackThreeCameras)
     ->Name("frontend/track_three_cameras")
     ->Unit(benchmark::kMillisecond)
