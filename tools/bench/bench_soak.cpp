@@ -74,7 +74,7 @@ class SoakObserver : public runner::RunObserver {
     c.keyframes = snap->keyframes.size();
     checkpoints.push_back(c);
     std::fprintf(stderr,
-                 "bench soak: t %7.0f s  snapshot %6.2f ms  RSS %7.1f MB  heap %7.1f MB  sample %zu  poses %zu"
+                 "bench soak: t %7.0f s  snapshot %7.3f ms  RSS %7.1f MB  heap %7.1f MB  sample %zu  poses %zu"
                  "  keyframes %zu  map %zu pts %.1f MB  health %s\n",
                  c.sensor_s, c.snapshot_ms, c.rss_mb, c.heap_mb, c.map_points, c.trajectory_poses, c.keyframes,
                  c.footprint.map_points, c.footprint.map_bytes / 1048576.0, odometry::health_name(p.health));
@@ -132,8 +132,8 @@ int run_bench_soak(const Args& args) {
                 f.map_points, f.map_bytes / 1048576.0, f.keyframes, f.map_sample_points);
   }
   std::printf("| window | snapshot build ms (median) | RSS MB (median) |\n|---|---|---|\n");
-  std::printf("| around %.0f s | %.2f | %.1f |\n", early_s, early.first, early.second);
-  std::printf("| last %.0f s | %.2f | %.1f |\n", 8 * every_s, late.first, late.second);
+  std::printf("| around %.0f s | %.3f | %.1f |\n", early_s, early.first, early.second);
+  std::printf("| last %.0f s | %.3f | %.1f |\n", 8 * every_s, late.first, late.second);
   std::printf("| ratio last/early | %.2f | %.3f |\n", early.first > 0 ? late.first / early.first : 0.0,
               early.second > 0 ? late.second / early.second : 0.0);
   return 0;
