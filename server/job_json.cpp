@@ -83,7 +83,7 @@ json cameras_json(const std::vector<odometry::CameraHealth>& cameras) {
   json out = json::array();
   for (const auto& c : cameras)
     out.push_back({{"id", c.camera_id}, {"health", odometry::health_name(c.health)},
-                   {"tracked_features", c.tracked_features}});
+                   {"tracked_features", c.tracked_features}, {"status", c.status}, {"reason", c.reason}});
   return out;
 }
 
@@ -238,7 +238,8 @@ JobProgress progress_from_json(const json& p) {
   for (const auto& c : p.value("cameras", json::array()))
     out.cameras.push_back({c.value("id", std::string()),
                            health_from_name(c.value("health", std::string())),
-                           c.value("tracked_features", 0)});
+                           c.value("tracked_features", 0), c.value("status", std::string()),
+                           c.value("reason", std::string())});
   return out;
 }
 

@@ -103,8 +103,10 @@ function renderDetail(job) {
   renderTimings(p.stage_timings);
   const lights = $('camera-lights');
   lights.replaceChildren();
-  for (const c of p.cameras)
-    lights.append(el('li', {}, el('span', { class: 'light ' + c.health, title: c.health }), c.id + ' ' + c.tracked_features));
+  for (const c of p.cameras) {
+    const verdict = (c.status || c.health) + (c.reason ? ': ' + c.reason : '');
+    lights.append(el('li', {}, el('span', { class: 'light ' + c.health, title: verdict }), c.id + ' ' + c.tracked_features));
+  }
   if (!p.cameras.length) lights.append(el('li', { class: 'muted', text: 'no cameras' }));
   const dl = $('downloads');
   dl.replaceChildren();

@@ -36,8 +36,10 @@ struct StageTiming {
 
 struct CameraHealth {
   std::string camera_id;
-  Health health = Health::kInitializing;
+  Health health = Health::kInitializing;  // the light: blind shows as failed
   int tracked_features = 0;
+  std::string status;  // the frontend's own verdict: "ok", "degraded", "blind" ("" before a frame)
+  std::string reason;  // why not ok: "no_image", "saturated", "dark", "frozen", "too_few_tracks"
 };
 
 struct OdometrySnapshot {

@@ -62,17 +62,21 @@ std::vector<double> VisualStage::run(const vision::FrameSet& set, const PoseAt& 
   return times;
 }
 
-// The snapshot's lights: ok and degraded as they are; a blind camera shows as failed.
+// The snapshot's lights: ok and degraded as they are, a blind camera as failed; with the
+// frontend's own status and reason beside them (the status page's tooltip, SSE, job records).
 std::vector<CameraHealth> VisualStage::health() const {
   std::vector<CameraHealth> out;
   for (std::size_t i = 0; i < frontend_.cameras().size(); ++i) {
-    CameraHealth h{frontend_.cameras()[i].id, Health::kInitializing, 0};
+    CameraHealth h;
+    h.camera_id = frontend_.cameras()[i].id;
     if (i < last_.cameras.size()) {
       const auto& obs = last_.cameras[i];
       h.health = obs.health.status == vision::CameraStatus::kOk         ? Health::kOk
                  : obs.health.status == vision::CameraStatus::kDegraded ? Health::kDegraded
                                                                         : Health::kFailed;
       h.tracked_features = static_cast<int>(obs.features.size());
+      h.status = std::string(vision::status_name(obs.health.status));
+      if (obs.health.reason != vision::HealthReason::kNone) h.reason = std::string(vision::reason_name(obs.health.reason));
     }
     out.push_back(h);
   }

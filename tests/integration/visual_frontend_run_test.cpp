@@ -57,7 +57,11 @@ TEST(VisualFrontendRun, StatsTrajectoryAndDepthAgainstTheWorld) {
     EXPECT_GT(c.depth_fraction(), 0.3) << c.camera_id;
   }
   ASSERT_TRUE(with.final_snapshot);
-  for (const auto& h : with.final_snapshot->cameras) EXPECT_EQ(h.health, odometry::Health::kOk) << h.camera_id;
+  for (const auto& h : with.final_snapshot->cameras) {
+    EXPECT_EQ(h.health, odometry::Health::kOk) << h.camera_id;
+    EXPECT_EQ(h.status, "ok") << h.camera_id;
+    EXPECT_EQ(h.reason, "") << h.camera_id;
+  }
 
   ASSERT_GT(oracle.relative_errors.size(), 1000u);
   std::vector<double>& e = oracle.relative_errors;
