@@ -2,6 +2,7 @@
 // DATA), then the points as ascii lines, as interleaved binary records, or (binary_compressed)
 // as uint32 compressed size, uint32 raw size and LZF data of one array per field.
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -42,8 +43,8 @@ struct PcdHeader {
 std::uint64_t parse_count(std::string_view w, const std::string& src, int line,
                           const char* key) {
   double v = 0;
-  if (!detail::parse_number(w, v) || v < 0 || v != static_cast<double>(static_cast<std::uint64_t>(v)) ||
-      v > 4.0e9)
+  // Range first: converting a double beyond uint64's range is undefined (UBSan found 2.2e25).
+  if (!detail::parse_number(w, v) || !(v >= 0 && v <= 4.0e9) || v != std::floor(v))
     fail(src, line, std::string(key) + ": '" + std::string(w) + "' is not a count");
   return static_cast<std::uint64_t>(v);
 }

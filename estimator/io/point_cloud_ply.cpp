@@ -2,6 +2,7 @@
 // "end_header", then the elements in order. We read the "vertex" element; elements before it
 // (also ones with list properties) are skipped.
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "estimator/io/point_cloud_io.hpp"
@@ -107,7 +108,7 @@ PlyHeader parse_header(std::string_view bytes, const std::string& src) {
       PlyElement el;
       el.name = std::string(w[1]);
       double c = 0;
-      if (!detail::parse_number(w[2], c) || c < 0 || c > 4.0e9 || c != static_cast<std::uint64_t>(c))
+      if (!detail::parse_number(w[2], c) || !(c >= 0 && c <= 4.0e9) || c != std::floor(c))  // NaN fails too
         fail(src, n, "element count '" + std::string(w[2]) + "'");
       el.count = static_cast<std::uint64_t>(c);
       el.line = n;

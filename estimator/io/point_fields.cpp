@@ -76,8 +76,10 @@ namespace {
 
 template <class T>
 bool store_int(double v, std::uint8_t* dst) {
+  // Below 2^digits, not <= max: max of a 64-bit type rounds up to 2^digits as a double, and
+  // converting that is undefined (UBSan).
   if (!(v >= static_cast<double>(std::numeric_limits<T>::min()) &&
-        v <= static_cast<double>(std::numeric_limits<T>::max())) ||
+        v < std::ldexp(1.0, std::numeric_limits<T>::digits)) ||
       v != std::floor(v))
     return false;
   const T x = static_cast<T>(v);
@@ -92,6 +94,8 @@ bool store_scalar(double v, ScalarType t, std::uint8_t* dst) {
     if (t.size == 8) {
       std::memcpy(dst, &v, 8);
     } else {
+      // A finite double beyond float's range has no float (the conversion is undefined).
+      if (std::isfinite(v) && std::abs(v) > static_cast<double>(std::numeric_limits<float>::max())) return false;
       const float f = static_cast<float>(v);
       std::memcpy(dst, &f, 4);
     }

@@ -12,15 +12,19 @@ add_library(emvlio_io_fuzzcore STATIC
   ${_io}/image_codec.cpp ${_io}/stream_checker.cpp ${_io}/sequence_source.cpp
   ${_io}/ros_bag.cpp ${_io}/bag_reader.cpp ${_io}/bag_writer.cpp ${_io}/trajectory_io.cpp
   ${_io}/image_header.cpp ${_io}/bag_records.cpp ${_io}/bag_validate.cpp
-  ${_io}/ros_message_layout.cpp)
+  ${_io}/ros_message_layout.cpp ${_io}/config.cpp ${_io}/config_writer.cpp
+  ${_io}/folder_reader.cpp ${_io}/folder_writer.cpp)
 target_include_directories(emvlio_io_fuzzcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(emvlio_io_fuzzcore
   PUBLIC emvlio_common
-  PRIVATE emvlio_warnings emvlio_rosbag opencv_imgcodecs opencv_imgproc opencv_core)
-target_compile_options(emvlio_io_fuzzcore PRIVATE -fsanitize=fuzzer-no-link,address)
-foreach(target fuzz_point_cloud fuzz_pointcloud2 fuzz_bag)
-  add_executable(${target} ${target}.cpp fuzz_inputs.cpp)
+  PRIVATE emvlio_warnings emvlio_rosbag yaml-cpp opencv_imgcodecs opencv_imgproc opencv_core)
+# ASan and UBSan; a UBSan report stops the run (a finding, not a warning).
+set(_sanitizers address,undefined)
+target_compile_options(emvlio_io_fuzzcore PRIVATE -fsanitize=fuzzer-no-link,${_sanitizers}
+  -fno-sanitize-recover=undefined)
+foreach(target fuzz_point_cloud fuzz_pointcloud2 fuzz_bag fuzz_config fuzz_folder)
+  add_executable(${target} ${target}.cpp fuzz_inputs.cpp fuzz_text_inputs.cpp)
   target_link_libraries(${target} PRIVATE emvlio_io_fuzzcore emvlio_warnings)
-  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address)
-  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,${_sanitizers} -fno-sanitize-recover=undefined)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer,${_sanitizers})
 endforeach()

@@ -66,18 +66,6 @@ bool same_measurement(const io::Measurement& a, const io::Measurement& b) {
          s.height == t.height && s.pixels == t.pixels;
 }
 
-common::RigParams fuzz_rig() {
-  common::RigParams rig;
-  rig.imu.topic = "/imu";
-  rig.lidar.topic = "/points";
-  common::CameraParams cam;
-  cam.id = "cam0";
-  cam.width = 8;
-  cam.height = 6;
-  cam.topic = "/cam0/compressed";
-  rig.cameras.push_back(cam);
-  return rig;
-}
 
 std::vector<io::Measurement> seed_measurements() {
   std::vector<io::Measurement> out;
@@ -135,6 +123,19 @@ std::string bag_bytes(const std::uint8_t* data, std::size_t size, const std::str
 }
 
 }  // namespace
+
+common::RigParams fuzz_rig() {
+  common::RigParams rig;
+  rig.imu.topic = "/imu";
+  rig.lidar.topic = "/points";
+  common::CameraParams cam;
+  cam.id = "cam0";
+  cam.width = 8;
+  cam.height = 6;
+  cam.topic = "/cam0/compressed";
+  rig.cameras.push_back(cam);
+  return rig;
+}
 
 Result bag_input(const std::uint8_t* data, std::size_t size, const std::string& dir) {
   const std::string path = dir + "/emvlio_fuzz_" + std::to_string(::getpid()) + ".bag";

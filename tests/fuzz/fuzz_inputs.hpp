@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimator/common/rig.hpp"
+
 namespace emvlio::fuzz {
 
 enum class Outcome { kParsed, kRejected };
@@ -29,5 +31,15 @@ Result bag_input(const std::uint8_t* data, std::size_t size, const std::string& 
 Result point_cloud_input(const std::uint8_t* data, std::size_t size);
 // A sensor_msgs/PointCloud2 built from the bytes (see fuzz_pointcloud2.cpp), decoded.
 Result pointcloud2_input(const std::uint8_t* data, std::size_t size);
+// The bytes as a rig.yaml through the config loader; what loads must load back, unchanged,
+// from its own written YAML (fuzz_text_inputs.cpp).
+Result config_input(const std::uint8_t* data, std::size_t size);
+// A small valid sequence folder under scratch_dir with one of its index files replaced by the
+// bytes after the first (first byte % 3: imu.csv, lidar/index.csv, cameras/cam0/index.csv),
+// read to the end: measurements must come in time order (fuzz_text_inputs.cpp).
+Result folder_input(const std::uint8_t* data, std::size_t size, const std::string& scratch_dir);
+
+// The rig of the fuzz bags and folders: /imu, /points, one 8x6 camera cam0.
+common::RigParams fuzz_rig();
 
 }  // namespace emvlio::fuzz

@@ -245,6 +245,26 @@ TEST(PointCloudIo, PlyBigEndianAndSkippedFaceElement) {
 }
 
 
+// Values beyond what the target type holds are rejected, not converted: each of these was
+// undefined behaviour (UBSan, scripts/fuzz) before the checks.
+TEST(PointCloudIo, OutOfRangeValuesAreRejectedNotConverted) {
+  std::string huge = header("x y z", "4 4 4", "F F F", "1 1 1", 1, 1, "ascii") + "1 2 3\n";
+  huge.replace(huge.find("HEIGHT 1"), 8, "HEIGHT 22222222222222222222222220");
+  expect_error([&] { parse_pcd(huge, "huge.pcd"); }, {"huge.pcd", "is not a count"});
+  const std::string nan_count = header("x y z", "4 4 4", "F F F", "1 1 1", 1, 1, "ascii");
+  std::string n = nan_count;
+  n.replace(n.find("WIDTH 1"), 7, "WIDTH nan");
+  expect_error([&] { parse_pcd(n + "1 2 3\n", "nan.pcd"); }, {"nan.pcd", "is not a count"});
+  const std::string beyond_float = header("x y z", "4 4 4", "F F F", "1 1 1", 1, 1, "ascii") + "1 1e300 3\n";
+  expect_error([&] { parse_pcd(beyond_float, "f.pcd"); }, {"f.pcd:11", "'1e300'"});
+  const std::string two_pow_63 = header("x y z label", "4 4 4 8", "F F F I", "1 1 1 1", 1, 1, "ascii") +
+                                 "1 2 3 9223372036854775808\n";
+  expect_error([&] { parse_pcd(two_pow_63, "t.pcd"); }, {"t.pcd:11", "'9223372036854775808'"});
+  const std::string max_int = header("x y z label", "4 4 4 8", "F F F I", "1 1 1 1", 1, 1, "ascii") +
+                              "1 2 3 9223372036854774784\n";  // the largest double below 2^63 still reads
+  EXPECT_EQ(parse_pcd(max_int, "t.pcd").points.size(), 1u);
+}
+
 TEST(PointCloudIo, BadInputNamesFileAndLine) {
   const std::string no_x = header("a y z", "4 4 4", "F F F", "1 1 1", 1, 1, "ascii") + "1 2 3\n";
   expect_error([&] { parse_pcd(no_x, "nox.pcd"); }, {"nox.pcd", "no field 'x'"});
