@@ -226,10 +226,6 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   return s;
 }
 
-}  // namespace emvlio::odometry
-
-namespace emvlio::odometry {
-
 MemoryFootprint Odometry::footprint() const {
   MemoryFootprint f;
   f.map_points = lio_.map_size();
