@@ -141,7 +141,10 @@ void FeatureTracker::track_previous(common::Timestamp stamp, TrackResult& r) {
     if (verdict[i] != 0) continue;
     Feature f = previous_[i];
     f.pixel = Eigen::Vector2d(moved[i].x, moved[i].y);
-    if (params_.affine_refinement && (f.track_length + f.id) % params_.affine_every_frames == 0) refine(f, r);
+    if (params_.affine_refinement && (f.track_length + f.id) % params_.affine_every_frames == 0 && !refine(f, r)) {
+      ++r.lost_affine;
+      continue;
+    }
     const UnprojectResult ray = model_.unproject(f.pixel);
     if (!ray.converged) { ++r.lost_klt; continue; }
     f.bearing = ray.bearing;
@@ -167,13 +170,21 @@ AffineRefineParams FeatureTracker::affine_params() const {
   return a;
 }
 
-// Re-aligns a KLT position to the track's first patch (affine_anchor.hpp).
-void FeatureTracker::refine(Feature& f, TrackResult& r) {
+// Re-aligns a KLT position to the track's first patch (affine_anchor.hpp). False: the track
+// is lost, its first patch not found again affine_max_refusals times in a row (it is occluded
+// or has slid onto something else, which KLT alone would follow for metres).
+bool FeatureTracker::refine(Feature& f, TrackResult& r) {
   const auto it = images_->anchors.find(f.id);
-  if (it == images_->anchors.end()) return;
-  const std::optional<cv::Point2f> at = refine_affine(images_->grey, to_cv(f.pixel), it->second, affine_params());
-  if (at) f.pixel = Eigen::Vector2d(at->x, at->y);
-  else ++r.affine_refused;
+  if (it == images_->anchors.end()) return true;
+  AffineAnchor& anchor = it->second;
+  const std::optional<cv::Point2f> at = refine_affine(images_->grey, to_cv(f.pixel), anchor, affine_params());
+  if (at) {
+    f.pixel = Eigen::Vector2d(at->x, at->y);
+    anchor.refusals_in_a_row = 0;
+    return true;
+  }
+  ++r.affine_refused;
+  return ++anchor.refusals_in_a_row < params_.affine_max_refusals;
 }
 
 // Anchors for the new tracks, none for the lost ones.

@@ -31,6 +31,7 @@ struct TrackResult {
   int lost_forward_backward = 0;
   int lost_ransac = 0;
   int affine_refused = 0;         // tracks whose affine re-alignment failed (KLT position kept)
+  int lost_affine = 0;            // dropped: refused affine_max_refusals times in a row
 };
 
 class FeatureTracker {
@@ -63,7 +64,7 @@ class FeatureTracker {
   void detect_new(TrackResult& r);
   void detect_in_cell(const cv::Rect& cell, int wanted, cv::Mat& mask, TrackResult& r);
   AffineRefineParams affine_params() const;
-  void refine(Feature& f, TrackResult& r);
+  bool refine(Feature& f, TrackResult& r);
   void update_anchors(const TrackResult& r);
 
   CameraModel model_;

@@ -27,17 +27,19 @@ struct FeatureTrackerParams {
   bool ransac = true;
   double ransac_threshold_px = 1.0;
   double ransac_confidence = 0.99;
-  // Affine re-alignment of each tracked position to the track's first patch (ECC), which
-  // stops KLT's drift where the view deforms the patch (affine_anchor.hpp): on the simulator's
-  // near ground 72-87 % -> 92-97 % of tracks within 1 px after ten frames. Off by default:
-  // OpenCV's ECC makes tracking ~4x slower (docs/BENCHMARKS.md, track_one_camera_affine).
-  bool affine_refinement = false;
+  // Affine re-alignment of each tracked position to the track's first patch (inverse-
+  // compositional Lucas-Kanade), which stops KLT's drift where the view deforms the patch
+  // (affine_anchor.hpp): on the simulator's near ground 72-87 % -> 98-100 % of tracks within
+  // 1 px after ten frames, for ~1.5x KLT's time (docs/BENCHMARKS.md, track_one_camera_affine).
+  bool affine_refinement = true;
   // Each track is re-aligned every this many frames (staggered by id; 1 = every frame). Every
-  // 3rd or 4th frame saves time but leaves 85 % within 1 px.
-  int affine_every_frames = 1;
+  // 2nd frame is as accurate on the simulator (KLT drifts ~0.1 px a frame) for less time.
+  int affine_every_frames = 2;
   int affine_patch_px = 21;
   double affine_min_correlation = 0.9;
   double affine_max_shift_px = 0.5;
+  // A track whose first patch is not found again this many refinements in a row is dropped.
+  int affine_max_refusals = 2;
   // Contrast-limited histogram equalization before everything else.
   bool clahe = false;
   double clahe_clip_limit = 3.0;
@@ -51,6 +53,7 @@ struct FeatureTrackerParams {
     v.field("affine_patch_px", affine_patch_px, common::Limits<int>{5, 101});
     v.field("affine_min_correlation", affine_min_correlation, common::Limits<double>{0.0, 1.0});
     v.field("affine_max_shift_px", affine_max_shift_px, common::Limits<double>{0.0, 50.0});
+    v.field("affine_max_refusals", affine_max_refusals, common::Limits<int>{1, 1000});
     v.field("min_distance_px", min_distance_px, common::Limits<double>{0.0, 500.0});
     v.field("quality_level", quality_level, common::Limits<double>{1e-6, 1.0});
     v.field("corner_block_size", corner_block_size, common::Limits<int>{3, 31});

@@ -49,7 +49,7 @@ class FakeRunner : public JobRunner {
       next->stamp = pose.stamp;
       next->health = k < 2 ? odometry::Health::kInitializing : odometry::Health::kOk;
       next->stage_timings["scan_to_map"] = {k + 1, 3.0, 2.5, 5.0};
-      next->cameras = {{"cam0", odometry::Health::kOk, 80}};
+      next->cameras = {{"cam0", odometry::Health::kOk, 80, "ok", ""}};
       snap = next;
       ctx.publish(snap, (k + 1.0) / scans, 0.1 * (k + 1));
       ctx.observe_stage("scan_to_map", 0.003);

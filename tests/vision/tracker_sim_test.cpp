@@ -9,7 +9,7 @@
 // affine map (from ray casts) matches the tenth image at offsets of 0-0.5 px, while the best
 // translation-only match sits 1-3 px off, the patch having grown and sheared by ~30 %. That is
 // KLT's translation model; the tracker's affine re-alignment to each track's first patch
-// (affine_anchor.hpp) removes the accumulation (92-96 % here).
+// (affine_anchor.hpp, on by default) removes the accumulation (97-100 % here, 2026-12-21).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,28 +135,52 @@ std::vector<CameraAccuracy> track_accuracy(const FeatureTrackerParams& params) {
   return out;
 }
 
-// With the affine re-alignment: the bar, >= 90 % within 1 px, over all tracks.
+// The defaults (affine re-alignment every 2nd frame): above the bar of >= 90 % within
+// 1 px over all tracks, with a margin (97.6-100 % measured).
 TEST(TrackerSim, AffineTracksStayWithinOnePixelOfTheTrueProjectionOverTenFrames) {
-  FeatureTrackerParams params;
-  params.affine_refinement = true;
-  for (const CameraAccuracy& a : track_accuracy(params)) {
+  for (const CameraAccuracy& a : track_accuracy(FeatureTrackerParams{})) {  // the default
     RecordProperty(a.id + "_within_1px_percent", std::to_string(a.all.percent()));
     EXPECT_GE(a.all.judged, 50) << a.id;
-    EXPECT_GE(a.all.percent(), 90.0) << a.id;
+    EXPECT_GE(a.all.percent(), 95.0) << a.id;
     EXPECT_GE(a.far.percent(), 95.0) << a.id;
     EXPECT_GE(a.all.within3, 0.97 * a.all.judged) << a.id;
   }
 }
 
-// KLT alone (the default, for speed): sub-pixel beyond 5 m, bounded drift on the near ground.
+// KLT alone (affine_refinement off): sub-pixel beyond 5 m, bounded drift on the near ground.
 TEST(TrackerSim, KltTracksDriftOnlyOnTheNearGround) {
-  for (const CameraAccuracy& a : track_accuracy(FeatureTrackerParams{})) {
+  FeatureTrackerParams klt_only;
+  klt_only.affine_refinement = false;
+  for (const CameraAccuracy& a : track_accuracy(klt_only)) {
     EXPECT_GE(a.all.judged, 50) << a.id;
     EXPECT_GE(a.far.judged, 25) << a.id;
     EXPECT_GE(a.far.percent(), 90.0) << a.id;
     EXPECT_GE(a.all.percent(), 60.0) << a.id;
     EXPECT_GE(a.all.within3, 0.95 * a.all.judged) << a.id;
   }
+}
+
+// A track whose first patch is not found again affine_max_refusals times in a row is dropped
+// (counted in lost_affine), not left to KLT alone: with an unreachable correlation bar every
+// refinement is refused, so the first frame's tracks survive one refusal and die at the second.
+TEST(TrackerSim, TracksRefusedTooOftenInARowAreDropped) {
+  testing::SimCameras sim("ci_quad");
+  FeatureTrackerParams params;
+  params.affine_every_frames = 1;
+  params.affine_min_correlation = 1.0;  // noise keeps every correlation below 1
+  params.affine_max_refusals = 2;
+  FeatureTracker tracker(sim.cameras()[0], 0, params);
+  const common::Timestamp t0 = common::from_seconds(3.0), dt = common::from_seconds(0.05);
+  const TrackResult first = tracker.track(sim.frame(0, t0).image);
+  ASSERT_GE(first.features.size(), 50u);
+  const TrackResult second = tracker.track(sim.frame(0, t0 + dt).image);
+  EXPECT_EQ(second.lost_affine, 0);
+  EXPECT_GE(second.affine_refused, static_cast<int>(first.features.size() / 2));
+  std::size_t survivors_of_first = 0;
+  for (const Feature& f : second.features) survivors_of_first += f.track_length == 2;
+  const TrackResult third = tracker.track(sim.frame(0, t0 + 2 * dt).image);
+  EXPECT_GE(third.lost_affine, static_cast<int>(survivors_of_first) - 5);  // a few KLT loses first
+  for (const Feature& f : third.features) EXPECT_LT(f.track_length, 3) << "a first-frame track survived";
 }
 
 }  // namespace
