@@ -30,7 +30,8 @@ struct FeatureTrackerParams {
   // Affine re-alignment of each tracked position to the track's first patch (inverse-
   // compositional Lucas-Kanade), which stops KLT's drift where the view deforms the patch
   // (affine_anchor.hpp): on the simulator's near ground 72-87 % -> 98-100 % of tracks within
-  // 1 px after ten frames, for ~1.5x KLT's time (docs/BENCHMARKS.md, track_one_camera_affine).
+  // 1 px after ten frames, for ~1.5x KLT's time (docs/BENCHMARKS.md: frontend/track_one_camera
+  // against frontend/track_one_camera_klt_only).
   bool affine_refinement = true;
   // Each track is re-aligned every this many frames (staggered by id; 1 = every frame). Every
   // 2nd frame is as accurate on the simulator (KLT drifts ~0.1 px a frame) for less time.

@@ -1,7 +1,7 @@
 // emvlio bench frontend: the visual frontend on simulator frames made here (ci_quad's walk from
 // 3 s, the three 720x540 cameras with the scenario's pixel noise), no files needed.
-//   frontend/track_one_camera     one image through one FeatureTracker (150 features), KLT only
-//   frontend/track_one_camera_affine  the same with the defaults (affine re-alignment)
+//   frontend/track_one_camera     one image through one FeatureTracker (150 features), defaults
+//   frontend/track_one_camera_klt_only  the same without the affine re-alignment
 //   frontend/track_three_cameras  a frame set of three cameras through MultiCameraFrontend,
 //                                 two workers: wall time per set
 // The frames are played forward and back (ping-pong), so every step is a real track of the
@@ -80,14 +80,14 @@ void track_one_camera(benchmark::State& state, const vision::FeatureTrackerParam
   state.SetItemsProcessed(state.iterations());
 }
 
+void BM_TrackOneCamera(benchmark::State& state) { track_one_camera(state, vision::FeatureTrackerParams{}); }
+
 // KLT alone, without the (default) affine re-alignment to each track's first patch.
-void BM_TrackOneCamera(benchmark::State& state) {
+void BM_TrackOneCameraKltOnly(benchmark::State& state) {
   vision::FeatureTrackerParams params;
   params.affine_refinement = false;
   track_one_camera(state, params);
 }
-
-void BM_TrackOneCameraAffine(benchmark::State& state) { track_one_camera(state, vision::FeatureTrackerParams{}); }
 
 void BM_TrackThreeCameras(benchmark::State& state) {
   const FrontendFrames& f = frames();
@@ -112,7 +112,7 @@ void BM_TrackThreeCameras(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_TrackOneCamera)->Name("frontend/track_one_camera")->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TrackOneCameraAffine)->Name("frontend/track_one_camera_affine")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackOneCameraKltOnly)->Name("frontend/track_one_camera_klt_only")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackThreeCameras)
     ->Name("frontend/track_three_cameras")
     ->Unit(benchmark::kMillisecond)
