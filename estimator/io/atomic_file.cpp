@@ -6,6 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <cerrno>
+
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace emvlio::io {
@@ -30,12 +34,48 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   }
 }
 
+namespace {
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "not a regular file";
+}
+
+struct Fd {
+  int fd;
+  ~Fd() { ::close(fd); }
+};
+}  // namespace
+
+void require_regular_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": cannot open the file");
+  if (!S_ISREG(st.st_mode)) throw std::runtime_error(path + ": is " + file_kind(st.st_mode) + ", not a regular file");
+}
+
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then says what was opened.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open the file");
+  const Fd guard{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw std::runtime_error(path + ": cannot open the file");
+  if (!S_ISREG(st.st_mode)) throw std::runtime_error(path + ": is " + file_kind(st.st_mode) + ", not a regular file");
+  std::string out;
+  out.reserve(static_cast<std::size_t>(st.st_size));
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(path + ": read error");
+    }
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  return out;
 }
 
 }  // namespace emvlio::io

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "estimator/io/atomic_file.hpp"
@@ -29,6 +30,8 @@ bool parse_stamp(std::string_view w, common::Timestamp& t) {
 class Stream {
  public:
   Stream(fs::path csv, int rank) : path_(std::move(csv)), rank_(rank) {
+    if (!fs::exists(path_)) throw std::runtime_error(path_.string() + ": missing (the rig lists this stream)");
+    require_regular_file(path_.string());
     in_.open(path_, std::ios::binary);
     if (!in_) throw std::runtime_error(path_.string() + ": missing (the rig lists this stream)");
     advance();
@@ -216,7 +219,13 @@ class FolderSource : public SequenceSource {
     for (const auto& entry : fs::directory_iterator(cams, ec)) {
       const std::string id = entry.path().filename().string();
       if (rig_.camera_index(id) >= 0) continue;
-      std::ifstream in(entry.path() / folder::kIndexFile);
+      std::string text;
+      try {
+        text = read_file((entry.path() / folder::kIndexFile).string());
+      } catch (const std::runtime_error&) {
+        continue;  // not read, so not counted
+      }
+      std::istringstream in(text);
       std::string line;
       while (std::getline(in, line))
         if (!line.empty() && line[0] != '#') ++stats_.dropped["camera_not_in_rig"];

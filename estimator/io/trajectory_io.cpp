@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include "estimator/io/atomic_file.hpp"
 
 namespace emvlio::io {
@@ -56,6 +58,8 @@ bool is_skippable(const std::string& line) {
 }
 
 std::ifstream open_or_throw(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) throw TrajectoryFormatError(path, 0, "not a regular file");
   std::ifstream in(path);
   if (!in) throw TrajectoryFormatError(path, 0, "cannot open the file");
   return in;

@@ -38,3 +38,6 @@ emvlio_add_test(emvlio_io_fuzz_regression_cli_tests
   LIBS emvlio_io)
 target_compile_definitions(emvlio_io_fuzz_regression_cli_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
 add_dependencies(emvlio_io_fuzz_regression_cli_tests emvlio)
+emvlio_add_test(emvlio_io_confinement_tests
+  SOURCES dataset_confinement_test.cpp
+  LIBS emvlio_io)
