@@ -4,6 +4,7 @@
 #include <chrono>
 #include <thread>
 
+#include "estimator/io/dataset_confinement.hpp"
 #include "runner/run_artifacts.hpp"
 #include "runner/run_config.hpp"
 #include "runner/run_input.hpp"
@@ -74,6 +75,8 @@ void EstimatorJobRunner::validate(const JobSpec& spec) const {
 
 // Exactly `emvlio run`: the same config, input, loop and artifacts (runner/).
 JobResult EstimatorJobRunner::run(const JobSpec& spec, const JobContext& ctx) {
+  // Again at the start: the folder may have changed since it was submitted (or resubmitted).
+  if (spec.input_kind != InputKind::kScenario) io::check_dataset_confined(spec.input, ctx.dataset_roots);
   const runner::RunConfig config = runner::load_run_config(
       config_dir_ + "/estimator.yaml", job_rig_path(spec, config_dir_), spec.overrides);
   runner::write_effective_config(config, ctx.job_dir);

@@ -110,8 +110,10 @@ void HttpServer::Impl::add_job_routes() {
          });
 
   route(base + "/resubmit", "/api/jobs/{id}/resubmit", true,
-        nullptr, [&jobs](const httplib::Request& req, httplib::Response& res) {
-           const auto info = jobs.resubmit(req.matches[1]);
+        nullptr, [this, &jobs](const httplib::Request& req, httplib::Response& res) {
+           const auto info = jobs.resubmit(req.matches[1], [this](const JobSpec& spec) {
+             return services.resolver->resolve(spec);  // the roots are checked again
+           });
            if (!info) throw RequestError(404, "id", "no such job");
            res.set_header("Location", "/api/jobs/" + info->id);
            send_json(res, 202, job_to_json(*info));

@@ -139,6 +139,11 @@ void HttpServer::Impl::configure() {
         send_json(res, res.status, error_to_json(res.status, "", status_message(res.status)));
         return httplib::Server::HandlerResponse::Handled;
       }));
+  // The last line of defence: whatever escapes a handler becomes a plain 500, never the
+  // library's default (which copies the exception's text into an EXCEPTION_WHAT header).
+  server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    send_json(res, 500, error_to_json(500, "", "internal error"));
+  });
   server.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
     const bool traced = t_trace.request == &req;
     const double seconds = traced ? std::chrono::duration<double>(

@@ -35,6 +35,7 @@ void JobManager::run_job(const EntryPtr& entry) {
   context.cancel = &entry->cancel;
   context.snapshot_period_s = options_.snapshot_period_s;
   context.playback_rate = options_.playback_rate;
+  context.dataset_roots = options_.dataset_roots;
   context.publish = [this, entry](SnapshotPtr s, double fraction, double sensor_s) {
     on_publish(entry, std::move(s), fraction, sensor_s);
   };
@@ -91,7 +92,7 @@ void JobManager::on_publish(const EntryPtr& entry, SnapshotPtr snapshot, double 
   lock.unlock();
   // Progress checkpoints go to SQLite outside the lock, so status requests never wait on a
   // write (only this worker thread persists a running job, so writes stay in order).
-  if (to_persist) store_.put(*to_persist);
+  if (to_persist) persist(*to_persist);
 }
 
 void JobManager::finish_job(const EntryPtr& entry, JobState state, const std::string& error) {
@@ -122,16 +123,22 @@ void JobManager::finish_job(const EntryPtr& entry, JobState state, const std::st
     } catch (const std::exception&) {
     }
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  entry->info.state = state;
-  entry->info.error = message;
-  entry->info.finished_unix_ms = unix_ms();
-  entry->info.artifacts = present_artifacts(dir);
-  entry->info.evaluation_json = evaluation;
-  if (state == JobState::kCompleted) entry->info.progress.fraction = 1.0;
-  entry->snapshot = final_snapshot;
-  persist(*entry);
-  push_event(*entry, "state", state_event_json(entry->info));
+  JobInfo record;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entry->info.state = state;
+    entry->info.error = message;
+    entry->info.finished_unix_ms = unix_ms();
+    entry->info.artifacts = present_artifacts(dir);
+    entry->info.evaluation_json = evaluation;
+    if (state == JobState::kCompleted) entry->info.progress.fraction = 1.0;
+    entry->snapshot = final_snapshot;
+    push_event(*entry, "state", state_event_json(entry->info));
+    record = entry->info;
+  }
+  // Outside the lock: a store that is locked or failing (seconds of retries) must not stall
+  // status requests. This worker is the only writer of a finishing job's record.
+  persist(record);
 }
 
 }  // namespace emvlio::server

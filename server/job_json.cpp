@@ -8,6 +8,10 @@ using nlohmann::json;
 
 namespace {
 
+// Text from outside (file names, error messages quoting a file, ids in a URL) may be any
+// bytes: invalid UTF-8 becomes U+FFFD instead of nlohmann's type_error 316 (issue #15, 1).
+std::string dump_json(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 [[noreturn]] void bad(const std::string& field, const std::string& message) {
   throw RequestError(400, field, message);
 }
@@ -49,7 +53,7 @@ void parse_config(const json& j, JobSpec& spec) {
   for (const auto& [key, value] : j.items()) {
     if (!all_key_chars(key)) bad("config." + key, "key must be letters, digits, _ . -");
     if (value.is_object() || value.is_null()) bad("config." + key, "must be a scalar or a list");
-    spec.overrides.push_back(key + "=" + value.dump());
+    spec.overrides.push_back(key + "=" + dump_json(value));
   }
 }
 
@@ -178,31 +182,31 @@ JobSpec parse_job_request(const std::string& body) {
   return spec;
 }
 
-std::string job_to_json(const JobInfo& info) { return job_json(info).dump(); }
+std::string job_to_json(const JobInfo& info) { return dump_json(job_json(info)); }
 
 std::string jobs_to_json(const std::vector<JobInfo>& jobs) {
   json list = json::array();
   for (const auto& info : jobs) list.push_back(job_json(info));
-  return json{{"jobs", list}}.dump();
+  return dump_json(json{{"jobs", list}});
 }
 
 std::string error_to_json(int status, const std::string& field, const std::string& message) {
-  return json{{"error", {{"status", status}, {"field", field}, {"message", message}}}}.dump();
+  return dump_json(json{{"error", {{"status", status}, {"field", field}, {"message", message}}}});
 }
 
 std::string progress_event_json(const JobInfo& info) {
   json j = progress_json(info.progress);
   j["id"] = info.id;
   j["state"] = job_state_name(info.state);
-  return j.dump();
+  return dump_json(j);
 }
 
 std::string state_event_json(const JobInfo& info) {
-  return json{{"id", info.id}, {"state", job_state_name(info.state)}, {"error", info.error}}.dump();
+  return dump_json(json{{"id", info.id}, {"state", job_state_name(info.state)}, {"error", info.error}});
 }
 
 std::string snapshot_event_json(const std::string& job_id, std::uint64_t version) {
-  return json{{"id", job_id}, {"version", version}}.dump();
+  return dump_json(json{{"id", job_id}, {"version", version}});
 }
 
 std::string job_record_to_json(const JobInfo& info) {
@@ -211,7 +215,7 @@ std::string job_record_to_json(const JobInfo& info) {
   j["overrides"] = info.spec.overrides;
   j["cameras_raw"] = info.spec.cameras;
   j["evaluation_text"] = info.evaluation_json ? json(*info.evaluation_json) : json(nullptr);
-  return j.dump();
+  return dump_json(j);
 }
 
 namespace {
@@ -272,7 +276,7 @@ JobInfo job_record_from_json(const std::string& text) {
 }
 
 std::string version_json(const std::string& version, const std::string& build) {
-  return json{{"name", "emvlio"}, {"version", version}, {"build", build}, {"api", 1}}.dump();
+  return dump_json(json{{"name", "emvlio"}, {"version", version}, {"build", build}, {"api", 1}});
 }
 
 std::string stats_to_json(const JobInfo& info, double wall_time_s) {
@@ -280,7 +284,7 @@ std::string stats_to_json(const JobInfo& info, double wall_time_s) {
   j["job"] = info.id;
   j["state"] = job_state_name(info.state);
   j["wall_time_s"] = wall_time_s;
-  return j.dump(2);
+  return j.dump(2, ' ', false, json::error_handler_t::replace);
 }
 
 }  // namespace emvlio::server

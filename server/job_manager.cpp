@@ -1,7 +1,9 @@
 #include "server/job_manager.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "estimator/io/atomic_file.hpp"
 #include "server/job_entry.hpp"
@@ -55,7 +57,7 @@ void JobManager::shutdown() {
       entry->info.state = JobState::kInterrupted;
       entry->info.error = "the server stopped before the job started; resubmit it";
       entry->info.finished_unix_ms = unix_ms();
-      persist(*entry);
+      persist(entry->info);
       push_event(*entry, "state", state_event_json(entry->info));
     }
     queue_.clear();
@@ -81,7 +83,7 @@ JobInfo JobManager::submit(JobSpec spec) {
   entry->info.spec = std::move(spec);
   entry->info.created_unix_ms = unix_ms();
   fs::create_directories(job_dir(entry->info.id));
-  persist(*entry);
+  persist(entry->info);
   push_event(*entry, "state", state_event_json(entry->info));
   jobs_[entry->info.id] = entry;
   queue_.push_back(entry);
@@ -127,7 +129,7 @@ JobManager::DeleteOutcome JobManager::cancel_or_remove(const std::string& id) {
       queue_.erase(std::remove(queue_.begin(), queue_.end(), entry), queue_.end());
       entry->info.state = JobState::kCanceled;
       entry->info.finished_unix_ms = unix_ms();
-      persist(*entry);
+      persist(entry->info);
       push_event(*entry, "state", state_event_json(entry->info));
       return DeleteOutcome::kCanceled;
     case JobState::kRunning:
@@ -145,12 +147,13 @@ JobManager::DeleteOutcome JobManager::cancel_or_remove(const std::string& id) {
   return DeleteOutcome::kRemoved;
 }
 
-std::optional<JobInfo> JobManager::resubmit(const std::string& id) {
+std::optional<JobInfo> JobManager::resubmit(const std::string& id,
+                                            const std::function<JobSpec(const JobSpec&)>& revalidate) {
   const auto info = get(id);
   if (!info) return std::nullopt;
   if (!is_terminal(info->state))
     throw RequestError(409, "", "job " + id + " is " + job_state_name(info->state));
-  return submit(info->spec);
+  return submit(revalidate(info->spec));
 }
 
 JobManager::VersionedSnapshot JobManager::snapshot(const std::string& id) const {
@@ -196,7 +199,21 @@ void JobManager::push_event(Entry& entry, const std::string& type, const std::st
   events_cv_.notify_all();
 }
 
-void JobManager::persist(const Entry& entry) { store_.put(entry.info); }
+// A failed write (SQLite busy past its timeout, disk full, I/O error) is retried, then counted
+// and given up: the job's record in memory stays right and is served; only the copy that
+// survives a restart lags. Never an exception into a worker thread (issue #15, finding 3).
+void JobManager::persist(const JobInfo& info) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      store_.put(info);
+      return;
+    } catch (const std::exception&) {
+      if (attempt == 2) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100 << attempt));
+    }
+  }
+  metrics_.count_store_error();
+}
 
 void JobManager::worker_loop() {
   for (;;) {
@@ -211,7 +228,7 @@ void JobManager::worker_loop() {
       entry->info.started_unix_ms = unix_ms();
       entry->started = Clock::now();
       entry->last_persist = entry->started;
-      persist(*entry);
+      persist(entry->info);
       push_event(*entry, "state", state_event_json(entry->info));
     }
     run_job(entry);

@@ -43,6 +43,7 @@ struct JobManagerOptions {
   int max_events_per_job = 2000;
   double snapshot_period_s = 0.5;
   double playback_rate = 0.0;
+  std::vector<std::string> dataset_roots;  // handed to each job (JobContext)
   // Writes a completed job's exports from its final snapshot (null: none).
   std::function<void(const odometry::OdometrySnapshot&, const std::string& dir)> write_exports;
 };
@@ -74,7 +75,9 @@ class JobManager {
   // directory.
   DeleteOutcome cancel_or_remove(const std::string& id);
   // A new job with the spec of a finished one (interrupted, failed, canceled or completed).
-  std::optional<JobInfo> resubmit(const std::string& id);
+  // A new job with the spec of terminal job `id`, passed through `revalidate` first (the
+  // dataset roots or the dataset may have changed since; it throws RequestError to refuse).
+  std::optional<JobInfo> resubmit(const std::string& id, const std::function<JobSpec(const JobSpec&)>& revalidate);
 
   // The newest snapshot (live) or the saved final one, with the job's snapshot version;
   // snapshot null when the job has none yet.
@@ -101,7 +104,7 @@ class JobManager {
   void on_publish(const EntryPtr& entry, SnapshotPtr snapshot, double fraction, double sensor_s);
   // The next three expect mutex_ held.
   void push_event(Entry& entry, const std::string& type, const std::string& data);
-  void persist(const Entry& entry);
+  void persist(const JobInfo& info);
   EntryPtr find(const std::string& id) const;
 
   JobManagerOptions options_;

@@ -5,6 +5,7 @@
 #include <system_error>
 
 #include "estimator/io/config.hpp"
+#include "estimator/io/dataset_confinement.hpp"
 #include "runner/run_config.hpp"
 #include "server/job_json.hpp"
 
@@ -29,16 +30,6 @@ bool has_dotdot(const std::string& raw) {
 }
 
 }  // namespace
-
-bool path_is_inside(const std::string& path, const std::string& root) {
-  const fs::path p(path), r(root);
-  auto pi = p.begin();
-  for (auto ri = r.begin(); ri != r.end(); ++ri, ++pi) {
-    if (ri->empty()) continue;  // a trailing separator
-    if (pi == p.end() || *pi != *ri) return false;
-  }
-  return true;
-}
 
 JobResolver::JobResolver(const std::vector<std::string>& dataset_roots, std::string config_dir)
     : config_dir_(std::move(config_dir)) {
@@ -68,6 +59,11 @@ std::string JobResolver::resolve_path(const std::string& raw, const std::string&
     throw RequestError(400, field, "not found inside the dataset roots");
   if (want_dir && !fs::is_directory(canonical)) throw RequestError(400, field, "is not a folder");
   if (!want_dir && !fs::is_regular_file(canonical)) throw RequestError(400, field, "is not a file");
+  try {
+    io::check_dataset_confined(canonical.string(), roots_);
+  } catch (const io::DatasetConfinementError& e) {
+    throw RequestError(400, field, e.what());
+  }
   return canonical.string();
 }
 

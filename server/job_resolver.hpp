@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "estimator/io/dataset_confinement.hpp"
+
 #include "runner/run_input.hpp"
 #include "server/job.hpp"
 
@@ -38,7 +40,6 @@ class JobResolver {
   std::string config_dir_;
 };
 
-// True when `path` (canonical) equals `root` or lies below it, compared by path component.
-bool path_is_inside(const std::string& path, const std::string& root);
+using io::path_is_inside;
 
 }  // namespace emvlio::server

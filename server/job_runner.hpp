@@ -34,6 +34,8 @@ struct JobContext {
   // Sensor-time playback speed (1 = real time, 0 = as fast as possible): a runner paces its
   // input to it so a live job is watchable.
   double playback_rate = 0.0;
+  // Every file a job reads must be inside these (io::check_dataset_confined).
+  std::vector<std::string> dataset_roots;
   // Publishes the newest snapshot, the fraction (0..1) of the input processed so far and
   // the sensor time processed [s].
   std::function<void(SnapshotPtr, double fraction, double sensor_time_s)> publish;

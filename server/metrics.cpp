@@ -80,6 +80,11 @@ void Metrics::add_scans(std::int64_t n) {
   scans_ += n;
 }
 
+void Metrics::count_store_error() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++store_errors_;
+}
+
 void Metrics::set_sse_streams(int n) {
   std::lock_guard<std::mutex> lock(mutex_);
   sse_streams_ = n;
@@ -93,6 +98,8 @@ std::string Metrics::render(const std::map<std::string, int>& jobs_by_state) con
     out += "emvlio_jobs{state=\"" + escape(state) + "\"} " + std::to_string(n) + "\n";
   header(out, "emvlio_scans_processed_total", "counter", "LiDAR scans processed by all jobs.");
   out += "emvlio_scans_processed_total " + std::to_string(scans_) + "\n";
+  header(out, "emvlio_store_errors_total", "counter", "Job records not written to SQLite after retries.");
+  out += "emvlio_store_errors_total " + std::to_string(store_errors_) + "\n";
   header(out, "emvlio_stage_seconds", "histogram", "Wall time of estimator stages per scan.");
   for (const auto& [stage, h] : stage_seconds_)
     h.write(out, "emvlio_stage_seconds", "stage=\"" + escape(stage) + "\"");

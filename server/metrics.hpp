@@ -31,6 +31,7 @@ class Metrics {
   void observe_stage(const std::string& stage, double seconds);
   void observe_render(double seconds, bool cache_hit);
   void add_scans(std::int64_t n);
+  void count_store_error();  // a job record that could not be written to SQLite (after retries)
   void set_sse_streams(int n);
 
   // The exposition text; job counts by state come from the caller (the job manager).
@@ -45,6 +46,7 @@ class Metrics {
   std::uint64_t render_cache_hits_ = 0;
   std::uint64_t render_cache_misses_ = 0;
   std::int64_t scans_ = 0;
+  std::uint64_t store_errors_ = 0;
   int sse_streams_ = 0;
 };
 

@@ -48,6 +48,7 @@ ServerApp::ServerApp(ServerParams params, ServerComponents components)
   options.max_events_per_job = params.max_events_per_job;
   options.snapshot_period_s = params.snapshot_period_s;
   options.playback_rate = params.playback_rate;
+  options.dataset_roots = params.dataset_roots;
   options.write_exports = s.components.write_exports;
   s.jobs = std::make_unique<JobManager>(options, *s.store, *s.components.runner, s.metrics);
   s.renderer = std::make_unique<RenderWorker>(s.components.render_factory,

@@ -76,7 +76,7 @@ std::string to_json(const EvaluationResult& r, bool per_pose) {
   }
   j["ape"] = ape;
   j["rpe"] = rpe;
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace emvlio::eval

@@ -28,3 +28,10 @@ add_dependencies(server_cli_parity_test emvlio)
 # The fuzz findings' bags as server jobs: failed jobs with a message, a server that stays up.
 emvlio_add_test(server_fuzz_regression_job_test SOURCES fuzz_regression_job_test.cpp
   LIBS emvlio_server_estimator PkgConfig::HTTPLIB LABELS server TIMEOUT 600)
+
+# Hostile dataset folders (issue #15): non-UTF-8 errors, symlinks out of the roots, FIFOs.
+emvlio_add_test(server_hostile_dataset_test SOURCES hostile_dataset_test.cpp
+  LIBS emvlio_server_estimator PkgConfig::HTTPLIB nlohmann_json::nlohmann_json SQLite::SQLite3
+  LABELS server TIMEOUT 600)
+target_compile_definitions(server_hostile_dataset_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(server_hostile_dataset_test emvlio)
