@@ -4,7 +4,7 @@ emvlio_add_library(emvlio_server
   SOURCES
     job.cpp server_params.cpp job_json.cpp job_resolver.cpp job_store.cpp metrics.cpp
     snapshot_file.cpp job_exports.cpp job_manager.cpp job_execution.cpp render_worker.cpp
-    http_server.cpp http_job_routes.cpp server_app.cpp snapshot_scene.cpp
+    http_server.cpp http_job_routes.cpp http_guards.cpp server_app.cpp snapshot_scene.cpp
   PUBLIC emvlio_io emvlio_runner emvlio_odometry emvlio_render emvlio_export Threads::Threads
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json SQLite::SQLite3)
 

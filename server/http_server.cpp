@@ -3,6 +3,7 @@
 #include <thread>
 
 #include "estimator/io/atomic_file.hpp"
+#include "server/http_guards.hpp"
 #include "server/http_impl.hpp"
 #include "server/job_json.hpp"
 #include "server/job_manager.hpp"
@@ -33,6 +34,9 @@ const char* status_message(int status) {
     case 408: return "request timeout";
     case 413: return "request body too large";
     case 414: return "request URI too long";
+    case 415: return "unsupported media type";
+    case 416: return "range not satisfiable";
+    case 421: return "misdirected request";
     case 429: return "too many requests";
     case 503: return "service unavailable";
     default: return status >= 500 ? "internal error" : "error";
@@ -68,6 +72,7 @@ void send_json(httplib::Response& res, int status, const std::string& body) {
 }
 
 void send_error(httplib::Response& res, const RequestError& e) {
+  if (e.status() == 429 || e.status() == 503) res.set_header("Retry-After", "5");
   send_json(res, e.status(), error_to_json(e.status(), e.field(), e.what()));
 }
 
@@ -93,6 +98,10 @@ void HttpServer::Impl::route(const std::string& pattern, const std::string& labe
         res.set_header("Allow", allow);
         return send_error(res, RequestError(405, "", "method " + req.method + " not allowed on " + label));
       }
+      if (auto refused = host_refusal(req.get_header_value("Host"), params)) return send_error(res, *refused);
+      if (auto refused = cross_site_refusal(req.method, req.get_header_value("Origin"), req.get_header_value("Host"),
+                                            req.get_header_value("Content-Type"), req.body.size()))
+        return send_error(res, *refused);
       if (auth && !authorized(req)) {
         res.set_header("WWW-Authenticate", "Bearer");
         return send_error(res, RequestError(401, "Authorization", "missing or wrong token"));
@@ -111,6 +120,7 @@ void HttpServer::Impl::route(const std::string& pattern, const std::string& labe
   server.Delete(pattern, wrap(del));
   server.Put(pattern, wrap(nullptr));
   server.Patch(pattern, wrap(nullptr));
+  server.Options(pattern, wrap(nullptr));
 }
 
 void HttpServer::Impl::configure() {
@@ -127,10 +137,20 @@ void HttpServer::Impl::configure() {
   server.set_tcp_nodelay(true);
   const std::size_t threads = static_cast<std::size_t>(params.http_threads + params.max_sse_streams);
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // The page loads its script, style and images from this server only and is never framed.
   server.set_default_headers({{"X-Content-Type-Options", "nosniff"},
-                              {"Referrer-Policy", "no-referrer"}});
-  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+                              {"Referrer-Policy", "no-referrer"},
+                              {"X-Frame-Options", "DENY"},
+                              {"Content-Security-Policy",
+                               "default-src 'self'; img-src 'self' data: blob:; object-src 'none'; "
+                               "base-uri 'none'; frame-ancestors 'none'; form-action 'self'"}});
+  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     t_trace = RequestTrace{&req, "unmatched", std::chrono::steady_clock::now()};
+    // One range per request: "bytes=0-,0-,..." made a 2 MB file a 215 MB response (finding 5).
+    if (req.ranges.size() > 1) {
+      send_error(res, RequestError(416, "Range", "one range per request"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   server.set_error_handler(httplib::Server::HandlerWithResponse(

@@ -16,6 +16,9 @@ struct ServerParams {
   std::string data_dir = "./emvlio-data";  // SQLite db + one directory per job
   // Bearer token for the API; required when host is not a loopback address. Empty: no auth.
   std::string token;
+  // Host header names served besides the bound address (and, for a loopback bind, localhost,
+  // 127.0.0.1, [::1]): a guard against DNS rebinding. Empty with a non-loopback bind: any.
+  std::vector<std::string> allowed_hosts;
   // Folders or bags given by POST /api/jobs must canonicalize to a path inside one of these.
   std::vector<std::string> dataset_roots{"../shared/data"};
   std::string config_dir;  // estimator.yaml, rigs/, scenarios/; empty: the built-in default
@@ -52,6 +55,7 @@ struct ServerParams {
     v.field("port", port, common::Limits<int>{0, 65535});
     v.field("data_dir", data_dir);
     v.field("token", token);
+    v.field("allowed_hosts", allowed_hosts);
     v.field("dataset_roots", dataset_roots);
     v.field("config_dir", config_dir);
     v.field("web_dir", web_dir);

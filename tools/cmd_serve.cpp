@@ -5,13 +5,16 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <mutex>
 #include <thread>
 
+#include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
 #include "server/estimator_job_runner.hpp"
 #include "server/job_exports.hpp"
@@ -66,6 +69,21 @@ server::ServerComponents shipped_components(const server::ServerParams& params, 
   return c;
 }
 
+// The token's first line, trailing whitespace removed; an empty one is a usage error (an
+// unreadable or empty token file must not silently mean "no authentication").
+std::string read_token_file(const std::string& path) {
+  std::string text;
+  try {
+    text = io::read_file(path);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--token-file: ") + e.what());
+  }
+  std::string line = text.substr(0, text.find('\n'));
+  while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+  if (line.empty()) throw UsageError("--token-file: " + path + " holds no token");
+  return line;
+}
+
 // Waits for a job to end; prints its summary. Returns the exit code.
 int wait_for_job(server::ServerApp& app, const std::string& id, const std::string& data_dir,
                  const std::atomic<bool>& stopping) {
@@ -89,7 +107,7 @@ int wait_for_job(server::ServerApp& app, const std::string& id, const std::strin
 
 int run_serve(const Args& args) {
   std::string config = default_config_dir() + "/server.yaml";
-  std::string host, data_dir, token;
+  std::string host, data_dir, token, token_file;
   int port = -1;
   std::vector<std::string> sets;
   bool demo = false, demo_once = false, quiet = false;
@@ -99,12 +117,17 @@ int run_serve(const Args& args) {
       .option("--host", host, "address to bind (non-loopback needs --token)", "HOST")
       .option("--port", port, "port (0: ephemeral)")
       .option("--data-dir", data_dir, "jobs database and artifacts", "DIR")
-      .option("--token", token, "bearer token required for /api and /metrics", "TOKEN")
+      .option("--token", token, "bearer token required for /api and /metrics (visible in ps: "
+              "prefer --token-file or EMVLIO_TOKEN)", "TOKEN")
+      .option("--token-file", token_file, "read the token from this file (its first line)", "FILE")
       .repeated("--set", sets, "override a server config key", "KEY=VALUE")
       .flag("--demo", demo, "submit the default job (ci_quad) at start")
       .flag("--demo-once", demo_once, "run the default job to completion, print it, exit")
       .flag("--quiet", quiet, "no request log");
   if (!p.parse(args)) return 0;
+  if (!token_file.empty()) token = read_token_file(token_file);
+  if (token.empty())
+    if (const char* env = std::getenv("EMVLIO_TOKEN")) token = env;  // the CLI is the boundary: it may read it
   const auto params = load_server_params(config, sets, host, port, data_dir, token);
   server::check_bind_rule(params);
 

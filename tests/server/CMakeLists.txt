@@ -15,8 +15,18 @@ add_test(NAME cli.serve_rejects_bad_config_key
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> "-DARGS=serve|--set|max_concurrent_jobs=0"
           -DEXPECT_RC=1 "-DEXPECT_STDERR=max_concurrent_jobs"
           -P ${PROJECT_SOURCE_DIR}/tests/tools/expect_exit.cmake)
+# A token file that is missing or empty is an error, never "no authentication".
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/empty_token "\n")
+add_test(NAME cli.serve_token_file_missing
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> "-DARGS=serve|--host|0.0.0.0|--token-file|/nonexistent/token"
+          -DEXPECT_RC=2 "-DEXPECT_STDERR=--token-file: /nonexistent/token: cannot open the file"
+          -P ${PROJECT_SOURCE_DIR}/tests/tools/expect_exit.cmake)
+add_test(NAME cli.serve_token_file_empty
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio>
+          "-DARGS=serve|--host|0.0.0.0|--token-file|${CMAKE_CURRENT_BINARY_DIR}/empty_token"
+          -DEXPECT_RC=2 "-DEXPECT_STDERR=holds no token" -P ${PROJECT_SOURCE_DIR}/tests/tools/expect_exit.cmake)
 set_tests_properties(cli.serve_refuses_public_bind_without_token cli.serve_rejects_bad_config_key
-  PROPERTIES LABELS "unit;server")
+  cli.serve_token_file_missing cli.serve_token_file_empty PROPERTIES LABELS "unit;server")
 
 # `emvlio run` (the real binary) and a server job on the same bag and folder: same results.
 emvlio_add_test(server_cli_parity_test SOURCES cli_server_parity_test.cpp

@@ -102,6 +102,52 @@ TEST(ServerBadInput, EachGetsTheRight4xxAndTheServerKeepsServing) {
   app->stop();
 }
 
+// Issue #15, findings 5 and 6: DNS rebinding (a foreign Host), CSRF (a foreign Origin, a
+// text/plain body), OPTIONS and wrong methods (405 with Allow), many ranges (416), and the
+// page's framing and content policy.
+TEST(ServerBadInput, BrowserFacingGuards) {
+  const std::string dir = test_dir("browser_guards");
+  auto app = start_server(test_params(dir), std::make_unique<FakeRunner>());
+  httplib::Client cli(app->base_url());
+  const std::string job = R"({"input": {"scenario": "ci_fake"}})";
+  const auto expect_error = [](const httplib::Result& r, int status, const std::string& field) {
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, status) << r->body;
+    EXPECT_NE(r->body.find("\"field\":\"" + field + "\""), std::string::npos) << r->body;
+  };
+  expect_error(cli.Get("/api/jobs", {{"Host", "evil.example:8080"}}), 421, "Host");
+  expect_error(cli.Post("/api/jobs", {{"Host", "rebound.example"}}, job, "application/json"), 421, "Host");
+  EXPECT_EQ(cli.Get("/api/jobs", {{"Host", "localhost"}})->status, 200);
+  expect_error(cli.Post("/api/jobs", {{"Origin", "http://evil.example"}}, job, "application/json"), 403, "Origin");
+  expect_error(cli.Post("/api/jobs", job, "text/plain"), 415, "Content-Type");
+  expect_error(cli.Delete("/api/jobs/j00000001", {{"Origin", "null"}}), 403, "Origin");
+  const auto same_origin = cli.Post("/api/jobs", {{"Origin", app->base_url()}}, job, "application/json; charset=utf-8");
+  ASSERT_TRUE(same_origin);
+  EXPECT_EQ(same_origin->status, 202) << same_origin->body;
+
+  const auto options = cli.Options("/api/jobs");
+  ASSERT_TRUE(options);
+  EXPECT_EQ(options->status, 405);
+  EXPECT_EQ(options->get_header_value("Allow"), "GET, HEAD, POST");
+  const auto put = cli.Put("/api/jobs", "", "application/json");
+  ASSERT_TRUE(put);
+  EXPECT_EQ(put->status, 405);
+
+  const auto ranges = cli.Get("/static/app.js", {{"Range", "bytes=0-,0-,0-,0-"}});
+  expect_error(ranges, 416, "Range");
+  const auto one_range = cli.Get("/static/app.js", {{"Range", "bytes=0-9"}});
+  ASSERT_TRUE(one_range);
+  EXPECT_EQ(one_range->status, 206);
+  EXPECT_EQ(one_range->body.size(), 10u);
+
+  const auto page = cli.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->get_header_value("X-Frame-Options"), "DENY");
+  EXPECT_NE(page->get_header_value("Content-Security-Policy").find("frame-ancestors 'none'"), std::string::npos);
+  EXPECT_EQ(cli.Get("/livez")->status, 200);
+  app->stop();
+}
+
 TEST(ServerBadInput, NonLoopbackBindNeedsAToken) {
   ServerParams p;
   p.host = "0.0.0.0";

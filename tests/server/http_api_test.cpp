@@ -189,6 +189,7 @@ TEST(ServerHttp, FullQueueGives429AndFailureKeepsServing) {
   auto full = cli.Post("/api/jobs", kJob, "application/json");
   EXPECT_EQ(full->status, 429);
   EXPECT_NE(full->body.find("queue is full"), std::string::npos);
+  EXPECT_EQ(full->get_header_value("Retry-After"), "5");
   fake->hold = false;
   ASSERT_TRUE(wait_state(cli, third, "completed"));
   const std::string boom = submit(cli, R"({"input": {"scenario": "ci_explode"}})");

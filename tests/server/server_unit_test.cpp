@@ -6,6 +6,7 @@
 
 #include "estimator/io/config.hpp"
 #include "server/http_server.hpp"
+#include "server/http_guards.hpp"
 #include "server/job_json.hpp"
 #include "server/job_manager.hpp"
 #include "server/job_resolver.hpp"
@@ -156,6 +157,30 @@ TEST(ServerUnit, ShippedConfigLoadsWithOverrides) {
   EXPECT_NO_THROW(check_bind_rule(p));
   EXPECT_THROW(io::load_params_file<ServerParams>(path, {io::parse_override("port=-1")}), io::ConfigError);
   EXPECT_THROW(io::load_params_file<ServerParams>(path, {io::parse_override("bogus=1")}), io::ConfigError);
+}
+
+TEST(HttpGuards, HostNamesAndOrigins) {
+  ServerParams loopback;  // 127.0.0.1
+  for (const char* ok : {"", "127.0.0.1:8080", "localhost", "LOCALHOST:1", "[::1]:8080"})
+    EXPECT_FALSE(host_refusal(ok, loopback).has_value()) << ok;
+  for (const char* bad : {"evil.example", "127.0.0.1.evil.example:8080", "[::2]:80", "10.0.0.5:8080"})
+    EXPECT_TRUE(host_refusal(bad, loopback).has_value()) << bad;
+  loopback.allowed_hosts = {"Lab-PC"};
+  EXPECT_FALSE(host_refusal("lab-pc:8080", loopback).has_value());
+  ServerParams public_bind;
+  public_bind.host = "0.0.0.0";
+  public_bind.token = "t";
+  EXPECT_FALSE(host_refusal("anything.example", public_bind).has_value());  // the token guards it
+  public_bind.allowed_hosts = {"emvlio.lab"};
+  EXPECT_TRUE(host_refusal("anything.example", public_bind).has_value());
+  EXPECT_FALSE(host_refusal("emvlio.lab:443", public_bind).has_value());
+
+  EXPECT_FALSE(cross_site_refusal("GET", "http://evil.example", "127.0.0.1:1", "", 0).has_value());
+  EXPECT_FALSE(cross_site_refusal("POST", "", "127.0.0.1:1", "application/json", 10).has_value());
+  EXPECT_FALSE(cross_site_refusal("POST", "http://127.0.0.1:1", "127.0.0.1:1", "Application/JSON; charset=utf-8", 10));
+  EXPECT_EQ(cross_site_refusal("POST", "http://127.0.0.1:2", "127.0.0.1:1", "application/json", 10)->status(), 403);
+  EXPECT_EQ(cross_site_refusal("POST", "", "127.0.0.1:1", "text/plain", 10)->status(), 415);
+  EXPECT_FALSE(cross_site_refusal("DELETE", "", "127.0.0.1:1", "", 0).has_value());  // no body, no type needed
 }
 
 }  // namespace
