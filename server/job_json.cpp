@@ -1,5 +1,9 @@
 #include "server/job_json.hpp"
 
+#include <functional>
+#include <set>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 namespace emvlio::server {
@@ -151,9 +155,47 @@ json job_json(const JobInfo& info) {
 
 }  // namespace
 
+// A key given twice in one object is an error (JSON leaves it undefined; nlohmann keeps the
+// last, so {"input": A, "input": B} would silently run B). Names the key by its path.
+class DuplicateKeyCheck {
+ public:
+  bool operator()(int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: keys_.emplace_back(); break;
+      case json::parse_event_t::object_end:
+        keys_.pop_back();
+        if (!path_.empty()) path_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        const std::string key = parsed.get<std::string>();
+        if (!keys_.back().insert(key).second) duplicate_ = field(key);
+        next_key_ = key;
+        break;
+      }
+      default: break;
+    }
+    // The key of a value that opens an object becomes part of the path.
+    if (event == json::parse_event_t::object_start && keys_.size() > 1) path_.push_back(next_key_);
+    return true;
+  }
+  const std::string& duplicate() const { return duplicate_; }
+
+ private:
+  std::string field(const std::string& key) const {
+    std::string f;
+    for (const auto& p : path_) f += p + ".";
+    return f + key;
+  }
+  std::vector<std::set<std::string>> keys_;
+  std::vector<std::string> path_;
+  std::string next_key_, duplicate_;
+};
+
 JobSpec parse_job_request(const std::string& body) {
-  const json j = json::parse(body, nullptr, /*allow_exceptions=*/false);
+  DuplicateKeyCheck duplicates;
+  const json j = json::parse(body, std::ref(duplicates), /*allow_exceptions=*/false);
   if (j.is_discarded()) bad("", "body is not valid JSON");
+  if (!duplicates.duplicate().empty()) bad(duplicates.duplicate(), "given twice");
   if (!j.is_object()) bad("", "body must be a JSON object");
   JobSpec spec;
   bool has_input = false;

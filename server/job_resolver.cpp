@@ -122,7 +122,14 @@ void JobResolver::check_config(const JobSpec& spec) const {
     config = runner::load_run_config(estimator_config_path(), rig_path(spec), spec.overrides);
   } catch (const io::ConfigError& e) {
     const bool rig = fs::path(e.file()) == fs::path(rig_path(spec));
-    throw RequestError(400, "config." + std::string(rig ? "rig." : "") + e.key_path(), e.what());
+    // The loader names the first key component it does not know ("no" of "no.such.key");
+    // the client gave the whole key: name that.
+    std::string field = e.key_path();
+    for (const auto& o : spec.overrides) {
+      const std::string key = o.substr(0, o.find('='));
+      if (key.rfind(field + ".", 0) == 0) field = key;
+    }
+    throw RequestError(400, "config." + std::string(rig ? "rig." : "") + field, e.what());
   } catch (const std::exception& e) {
     throw RequestError(400, "config", e.what());
   }
