@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "estimator/common/params.hpp"
+
 namespace emvlio::backend {
 
 struct KeyframeParams {
@@ -24,9 +26,9 @@ struct KeyframeParams {
 
   template <class V>
   void visit(V& v) {
-    v.field("min_parallax_px", min_parallax_px);
-    v.field("min_tracked", min_tracked);
-    v.field("max_interval_s", max_interval_s);
+    v.field("min_parallax_px", min_parallax_px, common::Limits<double>{0.0, 1000.0});
+    v.field("min_tracked", min_tracked, common::Limits<int>{0, 100000});
+    v.field("max_interval_s", max_interval_s, common::Limits<double>{0.01, 60.0});
   }
 };
 
