@@ -226,10 +226,10 @@ JobSpec parse_job_request(const std::string& body) {
 
 std::string job_to_json(const JobInfo& info) { return dump_json(job_json(info)); }
 
-std::string jobs_to_json(const std::vector<JobInfo>& jobs) {
+std::string jobs_page_to_json(const std::vector<JobInfo>& jobs, bool more) {
   json list = json::array();
   for (const auto& info : jobs) list.push_back(job_json(info));
-  return dump_json(json{{"jobs", list}});
+  return dump_json(json{{"jobs", list}, {"next", more && !jobs.empty() ? json(jobs.back().id) : json(nullptr)}});
 }
 
 std::string error_to_json(int status, const std::string& field, const std::string& message) {

@@ -19,7 +19,8 @@ JobSpec parse_job_request(const std::string& body);
 // The job as GET /api/jobs/{id} returns it (links are relative to /api/jobs/{id}).
 std::string job_to_json(const JobInfo& info);
 // {"jobs": [...]} newest first, as given.
-std::string jobs_to_json(const std::vector<JobInfo>& jobs);
+// A page of the list: {"jobs": [...], "next": "<id to pass as ?before=>" or null}.
+std::string jobs_page_to_json(const std::vector<JobInfo>& jobs, bool more);
 std::string error_to_json(int status, const std::string& field, const std::string& message);
 
 // SSE payloads.

@@ -103,10 +103,12 @@ std::optional<JobInfo> JobManager::get(const std::string& id) const {
   return entry->info;
 }
 
-std::vector<JobInfo> JobManager::list() const {
+std::vector<JobInfo> JobManager::list_page(std::size_t limit, const std::string& before, bool& more) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<JobInfo> out;
-  for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) out.push_back(it->second->info);
+  auto it = before.empty() ? jobs_.end() : jobs_.lower_bound(before);  // ids sort by age
+  while (it != jobs_.begin() && out.size() < limit) out.push_back((--it)->second->info);
+  more = it != jobs_.begin();
   return out;
 }
 

@@ -67,7 +67,9 @@ class JobManager {
   // RequestError(503) while shutting down.
   JobInfo submit(JobSpec spec);
   std::optional<JobInfo> get(const std::string& id) const;
-  std::vector<JobInfo> list() const;  // newest first
+  // At most `limit` jobs older than `before` (every job when empty), newest first; `more`
+  // says whether older ones remain. Copies only what it returns (the list is paged).
+  std::vector<JobInfo> list_page(std::size_t limit, const std::string& before, bool& more) const;
   std::map<std::string, int> counts_by_state() const;
 
   enum class DeleteOutcome { kNotFound, kCanceled, kCancelRequested, kRemoved };

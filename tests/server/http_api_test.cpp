@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/server/test_support.hpp"
 
 namespace emvlio::server::testing {
@@ -170,6 +172,35 @@ TEST(ServerHttp, CancelRunningAndQueuedJobs) {
   EXPECT_EQ(remove->status, 204);
   EXPECT_EQ(cli.Get(("/api/jobs/" + running).c_str())->status, 404);
   EXPECT_FALSE(std::filesystem::exists(dir + "/data/jobs/" + running));
+  app->stop();
+}
+
+// GET /api/jobs pages newest first: ?limit= and ?before=<id>, "next" until the oldest.
+TEST(ServerHttp, JobListPagesNewestFirst) {
+  const std::string dir = test_dir("job_pages");
+  ServerParams params = test_params(dir);
+  params.max_queued_jobs = 20;
+  auto app = start_server(params, std::make_unique<FakeRunner>());
+  httplib::Client cli(app->base_url());
+  std::vector<std::string> ids;
+  for (int i = 0; i < 7; ++i) ids.push_back(submit(cli));
+  std::vector<std::string> seen;
+  std::string before;
+  for (int page = 0; page < 10; ++page) {
+    const auto r = cli.Get(("/api/jobs?limit=3" + (before.empty() ? "" : "&before=" + before)).c_str());
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const auto j = nlohmann::json::parse(r->body);
+    EXPECT_LE(j["jobs"].size(), 3u);
+    for (const auto& job : j["jobs"]) seen.push_back(job["id"].get<std::string>());
+    if (j["next"].is_null()) break;
+    before = j["next"].get<std::string>();
+  }
+  EXPECT_EQ(seen, std::vector<std::string>(ids.rbegin(), ids.rend()));
+  EXPECT_EQ(cli.Get("/api/jobs?limit=0")->status, 400);
+  EXPECT_EQ(cli.Get("/api/jobs?limit=abc")->status, 400);
+  EXPECT_EQ(cli.Get("/api/jobs?before=../x")->status, 400);
+  EXPECT_EQ(nlohmann::json::parse(cli.Get("/api/jobs")->body)["jobs"].size(), 7u);  // default 100
   app->stop();
 }
 
