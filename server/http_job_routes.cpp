@@ -1,5 +1,6 @@
 // /api/jobs...: submission, listing, cancel/remove, SSE, snapshot PNGs, exports.
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <memory>
@@ -82,18 +83,17 @@ void HttpServer::Impl::add_job_routes() {
   route("/api/jobs", "/api/jobs", true,
         [&jobs](const httplib::Request& req, httplib::Response& res) {
            // ?limit= (1-1000, default 100) and ?before=<id>: newest first, a page at a time.
-           std::size_t limit = 100;
+           int limit = 100;
            if (req.has_param("limit")) {
              const std::string v = req.get_param_value("limit");
-             if (v.empty() || v.size() > 4 || v.find_first_not_of("0123456789") != std::string::npos ||
-                 std::stoi(v) < 1 || std::stoi(v) > 1000)
+             const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), limit);
+             if (ec != std::errc() || end != v.data() + v.size() || limit < 1 || limit > 1000)
                throw RequestError(400, "limit", "must be 1-1000");
-             limit = static_cast<std::size_t>(std::stoi(v));
            }
            const std::string before = req.has_param("before") ? req.get_param_value("before") : "";
            if (!before.empty() && !is_valid_job_id(before)) throw RequestError(400, "before", "not a job id");
            bool more = false;
-           const auto page = jobs.list_page(limit, before, more);
+           const auto page = jobs.list_page(static_cast<std::size_t>(limit), before, more);
            send_json(res, 200, jobs_page_to_json(page, more));
          },
          [this, &jobs](const httplib::Request& req, httplib::Response& res) {
