@@ -138,9 +138,9 @@ void JobResolver::check_config(const JobSpec& spec) const {
   for (int i = 0;; ++i) {
     const std::size_t comma = spec.cameras.find(',', start);
     const std::string id = spec.cameras.substr(start, comma - start);
-    if (config.rig.camera_index(id) < 0)
+    if (config.rig.camera_index_by_id_or_role(id) < 0)
       throw RequestError(400, "cameras[" + std::to_string(i) + "]",
-                         "rig '" + spec.rig + "' has no camera '" + id + "'");
+                         "rig '" + spec.rig + "' has no camera with id or role '" + id + "'");
     if (comma == std::string::npos) break;
     start = comma + 1;
   }

@@ -46,6 +46,7 @@ class Simulation {
   World world_;
   Trajectory trajectory_;
   std::unique_ptr<RayCaster> caster_;
+  std::vector<FaultParams> faults_;  // scenario_.faults, camera faults by camera id
 };
 
 struct SimOptions {

@@ -27,7 +27,12 @@ int import_kalibr(const Args& args) {
   if (!p.parse(Args(args.begin() + 1, args.end()))) return 0;
   if (out.empty()) throw UsageError("--out is required");
   common::RigParams rig = base.empty() ? common::RigParams{} : io::load_params_file<common::RigParams>(base);
-  rig.cameras = io::read_kalibr_camchain(args[0]);
+  std::vector<common::CameraParams> cameras = io::read_kalibr_camchain(args[0]);
+  for (auto& c : cameras) {  // Kalibr knows no roles: keep the base rig's for the same id
+    const int same = rig.camera_index(c.id);
+    if (same >= 0) c.role = rig.cameras[static_cast<std::size_t>(same)].role;
+  }
+  rig.cameras = std::move(cameras);
   const std::string yaml = io::params_to_yaml(rig);
   io::load_params_text<common::RigParams>(yaml, out);  // what we write must load back
   io::write_file_atomically(out, yaml);

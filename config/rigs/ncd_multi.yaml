@@ -39,6 +39,7 @@ T_imu_groundtruth:
 cameras:
   # AS_C0, front (front-right of the stereo pair). Kalibr extrinsic and intrinsics.
   - id: cam0
+    role: front
     model: pinhole_equidistant
     intrinsics: [352.779, 354.609, 359.035, 260.546]
     distortion: [-0.04217, -0.00413, 0.00179, -0.00063]
@@ -54,6 +55,7 @@ cameras:
   # AS_C3, side right. Extrinsic from the robot model; intrinsics not published: cam0's
   # (same lens family) as a placeholder.
   - id: cam3
+    role: right
     model: pinhole_equidistant
     intrinsics: [352.779, 354.609, 359.035, 260.546]
     distortion: [-0.04217, -0.00413, 0.00179, -0.00063]
@@ -68,6 +70,7 @@ cameras:
     topic: /alphasense_driver_ros/cam3/compressed
   # AS_C4, side left. As cam3.
   - id: cam4
+    role: left
     model: pinhole_equidistant
     intrinsics: [352.779, 354.609, 359.035, 260.546]
     distortion: [-0.04217, -0.00413, 0.00179, -0.00063]

@@ -19,6 +19,26 @@ bool RigParams::cameras_have_unique_ids() const {
   return true;
 }
 
+bool RigParams::camera_roles_are_unambiguous() const {
+  std::set<std::string> roles;
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    const std::string& role = cameras[i].role;
+    if (role.empty()) continue;
+    if (!roles.insert(role).second) return false;
+    const int owner = camera_index(role);
+    if (owner >= 0 && owner != static_cast<int>(i)) return false;
+  }
+  return true;
+}
+
+int RigParams::camera_index_by_id_or_role(const std::string& name) const {
+  const int by_id = camera_index(name);
+  if (by_id >= 0 || name.empty()) return by_id;
+  for (std::size_t i = 0; i < cameras.size(); ++i)
+    if (cameras[i].role == name) return static_cast<int>(i);
+  return -1;
+}
+
 int RigParams::camera_index(const std::string& id) const {
   for (std::size_t i = 0; i < cameras.size(); ++i)
     if (cameras[i].id == id) return static_cast<int>(i);

@@ -31,10 +31,15 @@ struct CameraParams {
   // t_imu = t_cam + time_offset (Kalibr's timeshift_cam_imu).
   double time_offset_s = 0.0;
   std::string topic = "/cam0/image_raw";
+  // Where the camera looks on the platform (front, left, right, ...), optional. Scenario faults
+  // and camera selections may name a camera by id or by role, so that one scenario runs on
+  // every rig that declares the roles it uses.
+  std::string role;
 
   template <class V>
   void visit(V& v) {
     v.field("id", id);
+    v.field("role", role);
     v.choice("model", model, kCameraModelNames);
     v.field("intrinsics", intrinsics, Limits<double>{-1e5, 1e5});
     v.field("distortion", distortion, Limits<double>{-10.0, 10.0});
@@ -130,11 +135,16 @@ struct RigParams {
     v.list("cameras", cameras);
     v.field("T_imu_groundtruth", T_imu_groundtruth);
     v.require(cameras_have_unique_ids(), "cameras", "camera ids must be unique");
+    v.require(camera_roles_are_unambiguous(), "cameras",
+              "camera roles must be unique and must not name another camera's id");
   }
 
   bool cameras_have_unique_ids() const;
+  bool camera_roles_are_unambiguous() const;
   // Index of the camera with this id, or -1.
   int camera_index(const std::string& id) const;
+  // Index of the camera with this id or, failing that, this role; -1 if none.
+  int camera_index_by_id_or_role(const std::string& name) const;
 };
 
 }  // namespace emvlio::common

@@ -31,5 +31,27 @@ TEST(Rig, CameraLookupAndUniqueIds) {
   EXPECT_FALSE(rig.cameras_have_unique_ids());
 }
 
+TEST(Rig, CamerasResolveByIdFirstThenByRole) {
+  RigParams rig;
+  rig.cameras.resize(3);
+  rig.cameras[0].id = "cam0";
+  rig.cameras[0].role = "front";
+  rig.cameras[1].id = "cam3";
+  rig.cameras[1].role = "right";
+  rig.cameras[2].id = "left";  // a role equal to its own id is no ambiguity
+  rig.cameras[2].role = "left";
+  EXPECT_TRUE(rig.camera_roles_are_unambiguous());
+  EXPECT_EQ(rig.camera_index_by_id_or_role("cam3"), 1);
+  EXPECT_EQ(rig.camera_index_by_id_or_role("front"), 0);
+  EXPECT_EQ(rig.camera_index_by_id_or_role("left"), 2);
+  EXPECT_EQ(rig.camera_index_by_id_or_role("rear"), -1);
+  EXPECT_EQ(rig.camera_index_by_id_or_role(""), -1);  // cameras without a role match nothing
+  EXPECT_EQ(rig.camera_index("front"), -1);           // ids only
+  rig.cameras[1].role = "front";
+  EXPECT_FALSE(rig.camera_roles_are_unambiguous()) << "two front cameras";
+  rig.cameras[1].role = "cam0";
+  EXPECT_FALSE(rig.camera_roles_are_unambiguous()) << "a role that is another camera's id";
+}
+
 }  // namespace
 }  // namespace emvlio::common

@@ -136,6 +136,27 @@ TEST(SimScenario, AllShippedScenariosLoadAndBuild) {
   }
 }
 
+// Scenarios name cameras by role; on ncd_multi (ids cam0, cam3, cam4) they must run as they are.
+TEST(SimScenario, ShippedScenariosRunOnTheNewerCollegeRigWithFaultsByRole) {
+  const auto rig = io::load_params_file<common::RigParams>(std::string(EMVLIO_SOURCE_DIR) +
+                                                           "/config/rigs/ncd_multi.yaml");
+  for (const auto& n : scenario_names()) EXPECT_NO_THROW(Simulation(load_scenario(n), rig)) << n;
+  const Simulation sim(load_scenario("quad_hard"), rig);
+  const common::Timestamp in_front_fault = common::from_seconds(20.0);  // front saturated 15-28 s
+  const FaultParams* f = sim.fault_at("cam0", in_front_fault);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->kind, FaultKind::kSaturated);
+  EXPECT_EQ(sim.fault_at("cam3", in_front_fault), nullptr);
+  EXPECT_EQ(sim.fault_at("front", in_front_fault), nullptr) << "faults are looked up by camera id";
+  const FaultParams* right = sim.fault_at("cam3", common::from_seconds(45.0));  // right black
+  ASSERT_NE(right, nullptr);
+  EXPECT_EQ(right->kind, FaultKind::kBlack);
+  const auto selected = select_cameras(rig, "left,front");
+  ASSERT_EQ(selected.size(), 2u);
+  EXPECT_EQ(selected[0].id, "cam0");
+  EXPECT_EQ(selected[1].id, "cam4");
+}
+
 TEST(SimScenario, UnknownNamesAndBadKeysAreReported) {
   try {
     load_scenario("no_such_scenario");
