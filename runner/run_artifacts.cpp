@@ -72,6 +72,7 @@ void add_per_scan_summaries(const PerScanStats& stats, nlohmann::json& j) {
   j["iterations_per_scan"] = summary_json(stats, "iterations");
   j["nns_calls_per_scan"] = summary_json(stats, "nns_calls");
   j["knn_queries_per_scan"] = summary_json(stats, "knn_queries");
+  j["knn_reuses_per_scan"] = summary_json(stats, "knn_reuses");
 }
 
 void write_map_pcd(const std::string& path, const common::PointVector& points) {

@@ -39,6 +39,7 @@ ScanRow row_of(const odometry::ScanReport& s) {
   r.iterations = s.iterations;
   r.nns_calls = s.nns_calls;
   r.knn_queries = s.knn_queries;
+  r.knn_reuses = s.knn_reuses;
   r.correspondences = static_cast<std::int32_t>(s.correspondences);
   r.degenerate = s.degenerate;
   r.keyframe = s.keyframe;
@@ -62,6 +63,7 @@ void PerScanStats::add(const ScanRow& s) {
   stats_.add("iterations", s.iterations);
   stats_.add("nns_calls", s.nns_calls);
   stats_.add("knn_queries", static_cast<double>(s.knn_queries));
+  stats_.add("knn_reuses", static_cast<double>(s.knn_reuses));
 }
 
 odometry::StageTiming PerScanStats::summary(const std::string& name) const {

@@ -24,6 +24,7 @@ struct ScanRow {
   std::int32_t iterations = 0;
   std::int32_t nns_calls = 0;
   std::int64_t knn_queries = 0;
+  std::int64_t knn_reuses = 0;
   std::int32_t correspondences = 0;
   bool degenerate = false;
   bool keyframe = false;
@@ -52,7 +53,7 @@ class ScanSink {
 // Per-scan quantities summarized in bounded memory (streaming quantiles; count and mean exact):
 // over every scan "points_before_noise_removal", "points_after_noise_removal", "features";
 // over the scans that ran scan matching the same names prefixed "matched.", and
-// "matched.edge_points", "matched.planar_points", "iterations", "nns_calls", "knn_queries".
+// "matched.edge_points", "matched.planar_points", "iterations", "nns_calls", "knn_queries", "knn_reuses".
 class PerScanStats {
  public:
   void add(const ScanRow& row);

@@ -44,6 +44,7 @@ ScanReport report_of(const LioScanResult& r) {
     report.iterations = m.iterations;
     report.nns_calls = m.nns_calls;
     report.knn_queries = m.knn_queries;
+    report.knn_reuses = m.knn_reuses;
     report.correspondences = m.edge_correspondences + m.planar_correspondences;
     report.match_ok = m.ok;
     report.converged = m.converged;

@@ -21,7 +21,8 @@ struct ScanReport {
   std::size_t planar_points = 0;
   int iterations = 0;
   int nns_calls = 0;
-  std::int64_t knn_queries = 0;
+  std::int64_t knn_queries = 0;  // k-NN searches of the map
+  std::int64_t knn_reuses = 0;   // k-NN answers from cached candidates instead
   std::size_t correspondences = 0;
   bool match_ok = false;
   bool converged = false;

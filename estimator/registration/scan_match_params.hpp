@@ -36,6 +36,13 @@ struct ScanMatchParams {
   // below this at the first iteration are not updated.
   double degeneracy_eigenvalue = 100.0;
   int min_correspondences = 50;  // fewer: the iteration stops, result not ok
+  // Reused neighbourhoods (neighbor_cache.hpp): each point keeps neighbourhood_extra more
+  // candidates than `neighbors`, within max_neighbor_distance_m + neighbourhood_margin_m, and
+  // later iterations answer from them when that is provably exact. Same correspondences, far
+  // fewer map searches.
+  bool reuse_neighborhoods = true;
+  int neighborhood_extra = 3;
+  double neighborhood_margin_m = 0.1;
 
   template <class V>
   void visit(V& v) {
@@ -51,6 +58,9 @@ struct ScanMatchParams {
     v.field("convergence_translation_m", convergence_translation_m, common::Limits<double>{0.0, 1.0});
     v.field("degeneracy_eigenvalue", degeneracy_eigenvalue, common::Limits<double>{0.0, 1e9});
     v.field("min_correspondences", min_correspondences, common::Limits<int>{6, 1000000});
+    v.field("reuse_neighborhoods", reuse_neighborhoods);
+    v.field("neighborhood_extra", neighborhood_extra, common::Limits<int>{0, 50});
+    v.field("neighborhood_margin_m", neighborhood_margin_m, common::Limits<double>{0.0, 10.0});
   }
 };
 

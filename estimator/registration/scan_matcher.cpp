@@ -21,6 +21,25 @@ double ScanMatcher::huber(double r) const {
   return a <= params_.huber_delta_m ? 1.0 : params_.huber_delta_m / a;
 }
 
+void ScanMatcher::start_caches(std::size_t edges, std::size_t planar) {
+  const NeighborCacheParams cache{params_.neighborhood_extra,
+                                  static_cast<float>(params_.neighborhood_margin_m)};
+  const auto max_d = static_cast<float>(params_.max_neighbor_distance_m);
+  edge_cache_.reset(edges, params_.neighbors, max_d, cache);
+  plane_cache_.reset(planar, params_.neighbors, max_d, cache);
+  edge_fits_.assign(edges, std::nullopt);
+  plane_fits_.assign(planar, std::nullopt);
+}
+
+// The k nearest map points of q for point i; true when they are those of its previous query.
+bool ScanMatcher::neighbours(NeighborCache& cache, std::size_t i, const map::NearestNeighborMap& map,
+                             const common::Point& q, ScanMatchResult& result) {
+  if (params_.reuse_neighborhoods) return cache.nearest(i, map, q, neighbors_);
+  map.knn(q, params_.neighbors, static_cast<float>(params_.max_neighbor_distance_m), neighbors_);
+  ++result.knn_queries;
+  return false;
+}
+
 void ScanMatcher::search(const common::PointVector& edges, const common::PointVector& planar,
                          const map::NearestNeighborMap* edge_map,
                          const map::NearestNeighborMap* planar_map, const Eigen::Isometry3d& T,
@@ -29,25 +48,25 @@ void ScanMatcher::search(const common::PointVector& edges, const common::PointVe
   edge_matches_.clear();
   plane_matches_.clear();
   const Eigen::Isometry3f Tf = T.cast<float>();
-  const int k = params_.neighbors;
-  const auto max_d = static_cast<float>(params_.max_neighbor_distance_m);
-  if (edge_map && edge_map->size() >= static_cast<std::size_t>(k)) {
+  const auto k = static_cast<std::size_t>(params_.neighbors);
+  if (edge_map && edge_map->size() >= k) {
     for (std::size_t i = 0; i < edges.size(); ++i) {
-      edge_map->knn(Tf * edges[i], k, max_d, neighbors_);
-      ++result.knn_queries;
-      if (neighbors_.size() < static_cast<std::size_t>(k)) continue;
-      const auto line = fit_line(neighbors_, params_.line_eigen_ratio);
+      const bool same = neighbours(edge_cache_, i, *edge_map, Tf * edges[i], result);
+      if (neighbors_.size() < k) continue;
+      // The same neighbours in the same order give the same fit, bit for bit.
+      if (!same) edge_fits_[i] = fit_line(neighbors_, params_.line_eigen_ratio);
+      const auto& line = edge_fits_[i];
       if (!line) continue;
       if (line_residual(*line, T, edges[i].cast<double>()).norm() > params_.max_residual_m) continue;
       edge_matches_.push_back({static_cast<std::uint32_t>(i), *line});
     }
   }
-  if (planar_map && planar_map->size() >= static_cast<std::size_t>(k)) {
+  if (planar_map && planar_map->size() >= k) {
     for (std::size_t i = 0; i < planar.size(); ++i) {
-      planar_map->knn(Tf * planar[i], k, max_d, neighbors_);
-      ++result.knn_queries;
-      if (neighbors_.size() < static_cast<std::size_t>(k)) continue;
-      const auto plane = fit_plane(neighbors_, params_.plane_fit_threshold_m);
+      const bool same = neighbours(plane_cache_, i, *planar_map, Tf * planar[i], result);
+      if (neighbors_.size() < k) continue;
+      if (!same) plane_fits_[i] = fit_plane(neighbors_, params_.plane_fit_threshold_m);
+      const auto& plane = plane_fits_[i];
       if (!plane) continue;
       if (std::abs(plane_residual(*plane, T, planar[i].cast<double>())) > params_.max_residual_m)
         continue;
@@ -94,6 +113,7 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
   common::Matrix6d P = common::Matrix6d::Identity();  // projection off degenerate directions
   bool reuse = false;
   Normal n;
+  start_caches(edges.size(), planar.size());
   for (int it = 0; it < params_.max_iterations; ++it) {
     if (!reuse) search(edges, planar, edge_map, planar_map, T, result);
     result.iterations = it + 1;
@@ -130,6 +150,10 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
             d_phi < nns_skip_.alpha * params_.convergence_rotation_rad;
   }
   result.T_world_imu = T;
+  if (params_.reuse_neighborhoods) {
+    result.knn_queries = edge_cache_.map_searches() + plane_cache_.map_searches();
+    result.knn_reuses = edge_cache_.reuses() + plane_cache_.reuses();
+  }
   result.edge_correspondences = edge_matches_.size();
   result.planar_correspondences = plane_matches_.size();
   if (result.ok) {

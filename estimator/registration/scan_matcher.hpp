@@ -9,8 +9,11 @@
 // below degeneracy_eigenvalue are found and every later step is projected off them (Zhang,
 // Kaess, Singh 2016; LIO-SAM). Converged when |d phi| and |d rho| fall below their thresholds.
 // The NNS condition (paper Sec. III-C): the search is skipped in iteration i when the step of
-// iteration i-1 was below alpha x the convergence thresholds.
+// iteration i-1 was below alpha x the convergence thresholds. Iterations that do search take
+// each point's neighbours from its cached candidates where that is provably the exact answer
+// (neighbor_cache.hpp), and keep its line / plane fit when the neighbours did not change.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,6 +21,7 @@
 
 #include "estimator/common/lie.hpp"
 #include "estimator/map/nearest_neighbor_map.hpp"
+#include "estimator/registration/neighbor_cache.hpp"
 #include "estimator/registration/residuals.hpp"
 #include "estimator/registration/scan_match_params.hpp"
 
@@ -30,7 +34,8 @@ struct ScanMatchResult {
   bool degenerate = false;  // some eigen-direction was below degeneracy_eigenvalue
   int iterations = 0;
   int nns_calls = 0;             // iterations that ran the neighbour search
-  std::int64_t knn_queries = 0;  // single k-NN queries
+  std::int64_t knn_queries = 0;  // single k-NN searches of a map
+  std::int64_t knn_reuses = 0;   // k-NN answers given exactly from a point's cached candidates
   std::size_t edge_correspondences = 0;    // of the last iteration
   std::size_t planar_correspondences = 0;
   double min_eigenvalue = 0.0;   // of J^T J at the first iteration
@@ -73,6 +78,9 @@ class ScanMatcher {
     std::size_t count = 0;
   };
 
+  void start_caches(std::size_t edges, std::size_t planar);
+  bool neighbours(NeighborCache& cache, std::size_t i, const map::NearestNeighborMap& map,
+                  const common::Point& q, ScanMatchResult& result);
   void search(const common::PointVector& edges, const common::PointVector& planar,
               const map::NearestNeighborMap* edge_map, const map::NearestNeighborMap* planar_map,
               const Eigen::Isometry3d& T, ScanMatchResult& result);
@@ -85,6 +93,9 @@ class ScanMatcher {
   std::vector<EdgeMatch> edge_matches_;
   std::vector<PlaneMatch> plane_matches_;
   std::vector<map::Neighbor> neighbors_;
+  NeighborCache edge_cache_, plane_cache_;
+  std::vector<std::optional<Line>> edge_fits_;    // per edge point, of its last neighbours
+  std::vector<std::optional<Plane>> plane_fits_;  // per planar point
 };
 
 }  // namespace emvlio::registration

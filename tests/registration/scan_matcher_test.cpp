@@ -131,6 +131,37 @@ TEST(ScanMatcher, NnsSkipSavesSearchesAndKeepsTheAnswer) {
   EXPECT_GT(skipped, 0);
 }
 
+// Reused neighbourhoods change how often the map is searched, never the answer: the same
+// correspondences give the same pose, bit for bit.
+TEST(ScanMatcher, ReusedNeighbourhoodsGiveTheIdenticalMatchWithFewerSearches) {
+  Fixture f;
+  std::mt19937 rng(9);
+  ScanMatchParams cached, fresh;
+  fresh.reuse_neighborhoods = false;
+  cached.convergence_translation_m = fresh.convergence_translation_m = 1e-5;
+  cached.convergence_rotation_rad = fresh.convergence_rotation_rad = 1e-5;
+  NnsSkipParams off;
+  off.enabled = false;  // search every iteration: the cache does all the saving
+  ScanMatcher with_cache(cached, off), without_cache(fresh, off);
+  std::int64_t searches_cached = 0, searches_fresh = 0, reuses = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::Isometry3d guess = perturb(f.T_true, rng, 0.3, 3.0 * M_PI / 180);
+    const auto a = with_cache.match(f.scan_edges, f.scan_planar, &f.edge_map, &f.planar_map, guess);
+    const auto b = without_cache.match(f.scan_edges, f.scan_planar, &f.edge_map, &f.planar_map, guess);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.edge_correspondences, b.edge_correspondences);
+    EXPECT_EQ(a.planar_correspondences, b.planar_correspondences);
+    EXPECT_TRUE(a.T_world_imu.matrix() == b.T_world_imu.matrix()) << "trial " << trial;
+    EXPECT_TRUE(a.hessian == b.hessian);
+    EXPECT_EQ(b.knn_reuses, 0);
+    searches_cached += a.knn_queries;
+    searches_fresh += b.knn_queries;
+    reuses += a.knn_reuses;
+  }
+  EXPECT_EQ(searches_cached + reuses, searches_fresh);  // every query answered once
+  EXPECT_LT(2 * searches_cached, searches_fresh);
+}
+
 TEST(ScanMatcher, FlatGroundIsDegenerateAndKeepsTheGuessInFreeDirections) {
   testing::GridMap ground(1.0f);
   common::PointVector g;
