@@ -4,6 +4,16 @@
 
 namespace emvlio::common {
 
+bool is_plain_name(const std::string& s) {
+  if (s.empty() || s.size() > 64 || s == "." || s == "..") return false;
+  for (const char c : s) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
 std::vector<double> LidarParams::ring_elevations_rad() const {
   if (!vertical_angles_rad.empty()) return vertical_angles_rad;
   std::vector<double> out(static_cast<std::size_t>(rings));
@@ -31,11 +41,11 @@ bool RigParams::camera_roles_are_unambiguous() const {
   return true;
 }
 
-int RigParams::camera_index_by_id_or_role(const std::string& name) const {
-  const int by_id = camera_index(name);
-  if (by_id >= 0 || name.empty()) return by_id;
+int RigParams::camera_index_by_id_or_role(const std::string& id_or_role) const {
+  const int by_id = camera_index(id_or_role);
+  if (by_id >= 0 || id_or_role.empty()) return by_id;
   for (std::size_t i = 0; i < cameras.size(); ++i)
-    if (cameras[i].role == name) return static_cast<int>(i);
+    if (cameras[i].role == id_or_role) return static_cast<int>(i);
   return -1;
 }
 

@@ -17,6 +17,10 @@ inline const ChoiceNames<CameraModel> kCameraModelNames = {
     {"pinhole_radtan", CameraModel::kPinholeRadtan},
     {"pinhole_equidistant", CameraModel::kPinholeEquidistant}};
 
+// A camera id or role names a folder (cameras/<id>/) and appears in topics and URLs: 1 to 64
+// characters of A-Z a-z 0-9 _ - ., and not "." or "..".
+bool is_plain_name(const std::string& s);
+
 struct CameraParams {
   std::string id = "cam0";
   CameraModel model = CameraModel::kPinholeRadtan;
@@ -40,6 +44,9 @@ struct CameraParams {
   void visit(V& v) {
     v.field("id", id);
     v.field("role", role);
+    v.require(is_plain_name(id), "id", "must be 1-64 characters of A-Z a-z 0-9 _ - . (not . or ..)");
+    v.require(role.empty() || is_plain_name(role), "role",
+              "must be empty or 1-64 characters of A-Z a-z 0-9 _ - . (not . or ..)");
     v.choice("model", model, kCameraModelNames);
     v.field("intrinsics", intrinsics, Limits<double>{-1e5, 1e5});
     v.field("distortion", distortion, Limits<double>{-10.0, 10.0});
@@ -144,7 +151,7 @@ struct RigParams {
   // Index of the camera with this id, or -1.
   int camera_index(const std::string& id) const;
   // Index of the camera with this id or, failing that, this role; -1 if none.
-  int camera_index_by_id_or_role(const std::string& name) const;
+  int camera_index_by_id_or_role(const std::string& id_or_role) const;
 };
 
 }  // namespace emvlio::common

@@ -1,6 +1,7 @@
 #include "estimator/io/config.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -21,6 +22,28 @@ std::string format_location(const std::string& file, const std::string& key, int
   s << ": " << key;
   if (line == 0) s << " (from --set)";
   return s.str();
+}
+
+// Config strings end up in file paths, topics, logs and JSON: valid UTF-8 without control
+// characters. (yaml-cpp keeps invalid bytes as they are, and our writer would not write
+// them back as they were: two camera ids that differ only there come back equal.)
+const char* text_problem(std::string_view s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) return "must not contain control characters";
+    int len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (len == 0 || i + static_cast<std::size_t>(len) > s.size()) return "is not valid UTF-8";
+    std::uint32_t cp = len == 1 ? c : (c & (0x7f >> len));
+    for (int k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(s[i + static_cast<std::size_t>(k)]);
+      if ((cc >> 6) != 0x2) return "is not valid UTF-8";
+      cp = (cp << 6) | (cc & 0x3f);
+    }
+    const std::uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[len] || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return "is not valid UTF-8";
+    i += static_cast<std::size_t>(len);
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -77,6 +100,11 @@ struct YamlReader::Impl {
     } catch (const YAML::Exception&) {
       fail(key, n, std::string("expected ") + what + ", got '" + n.Scalar() + "'");
     }
+  }
+  std::string text(std::string_view key, const YAML::Node& n) const {
+    std::string v = scalar<std::string>(key, n, "a string");
+    if (const char* problem = text_problem(v)) fail(key, n, problem);
+    return v;
   }
   template <class T, class L>
   void check(std::string_view key, const YAML::Node& n, T v, const common::Limits<L>& lim) const {
@@ -141,7 +169,7 @@ void YamlReader::field(std::string_view key, bool& v) {
 
 void YamlReader::field(std::string_view key, std::string& v) {
   const YAML::Node n = impl_->get(key);
-  if (n.IsDefined()) v = impl_->scalar<std::string>(key, n, "a string");
+  if (n.IsDefined()) v = impl_->text(key, n);
 }
 
 void YamlReader::field(std::string_view key, std::vector<double>& v, common::Limits<double> lim) {
@@ -154,7 +182,7 @@ void YamlReader::field(std::string_view key, std::vector<std::string>& v) {
   if (!n.IsDefined()) return;
   if (!n.IsSequence()) impl_->fail(key, n, "expected a list of strings");
   v.clear();
-  for (const auto& item : n) v.push_back(impl_->scalar<std::string>(key, item, "a string"));
+  for (const auto& item : n) v.push_back(impl_->text(key, item));
 }
 
 template <int N>

@@ -48,6 +48,25 @@ TEST(FuzzSeeds, HostileRigsAreRejectedWithFileAndKey) {
   EXPECT_EQ(config_text(std::string("imu:\n  rate_hz: \x01\xff\n", 19)).outcome, Outcome::kRejected);
 }
 
+// fuzz_config's first finding (2026-12-21, 5 min into the hour): camera ids differing only in
+// invalid UTF-8 bytes loaded as distinct, were written back equal, and the written rig no
+// longer loaded. Strings must be printable UTF-8 and ids plain names; a rig that loads
+// round-trips.
+TEST(FuzzSeeds, CameraIdsThatWouldNotRoundTripAreRejected) {
+  const std::string invalid_utf8 = "cameras:\n  - id: cam0 \x83\x83\n  - id: cam0 \x83\x83\x83\n";
+  const Result r = config_text(invalid_utf8);
+  EXPECT_EQ(r.outcome, Outcome::kRejected);
+  EXPECT_NE(r.error.find("cameras[0].id"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("UTF-8"), std::string::npos) << r.error;
+  for (const char* bad : {"cameras: [{id: \"a\\tb\"}]\n", "cameras: [{id: ../../etc}]\n",
+                          "cameras: [{id: \"..\"}]\n", "cameras: [{id: \"a b\"}]\n",
+                          "cameras: [{id: a, role: \"x/y\"}]\n", "name: \"\\x1b[2J\"\n",
+                          "cameras: [{id: \"\"}]\n"})
+    EXPECT_EQ(config_text(bad).outcome, Outcome::kRejected) << bad;
+  EXPECT_EQ(config_text("name: \"Campus — north\"\ncameras: [{id: cam-0.left_1, role: front}]\n").outcome,
+            Outcome::kParsed);
+}
+
 TEST(FuzzSeeds, FolderIndexSeedsReadAndBrokenOnesAreRejected) {
   for (const char* seed : {"imu", "lidar_index", "camera_index"}) {
     const Result r = folder_bytes(slurp(std::string(EMVLIO_SOURCE_DIR) + "/tests/fuzz/corpus/folder/" + seed));
