@@ -4,6 +4,16 @@
 #include <cmath>
 
 namespace emvlio::lidar {
+bool above_elevation(const Eigen::Vector3f& p, double max_elev, double tan_max_elev) {
+  if (std::abs(max_elev) < 1.5) {  // tan stays well conditioned
+    const double h = std::sqrt(double(p.x()) * p.x() + double(p.y()) * p.y());
+    const double e = p.z() - tan_max_elev * h;
+    const double guard = 1e-5 * (std::abs(double(p.z())) + h);
+    if (e > guard) return true;
+    if (e < -guard) return false;
+  }
+  return std::atan2(p.z(), std::hypot(p.x(), p.y())) > max_elev;
+}
 
 double NoiseRemoval::gamma(double ra, double rb, double alpha) {
   const double d1 = std::max(ra, rb);
@@ -43,6 +53,7 @@ void NoiseRemoval::mark_ground(const RangeImage& image) {
   const double tan_slope = std::tan(ground_params_.max_slope_rad);
   const double noise = ground_params_.height_noise_m;
   const double max_elev = ground_params_.max_ring_elevation_rad;
+  const double tan_max_elev = std::tan(max_elev);
   for (int c = 0; c < image.cols(); ++c) {
     // Only the first run of ground pairs from the bottom of a column is ground (it may skip
     // single noisy pairs): a flat-looking pair above an obstacle, such as speckle in front of a
@@ -54,8 +65,7 @@ void NoiseRemoval::mark_ground(const RangeImage& image) {
       const int b = image.pixel(r + 1, c);
       if (!image.valid(a) || !image.valid(b)) continue;
       const Eigen::Vector3f& pa = image.point(a);
-      const double elevation = std::atan2(pa.z(), std::hypot(pa.x(), pa.y()));
-      if (elevation > max_elev) break;  // rows above look up
+      if (above_elevation(pa, max_elev, tan_max_elev)) break;  // rows above look up
       const Eigen::Vector3f d = image.point(b) - pa;
       // |dz| <= tan(max_slope) |dxy| + noise: the slope test with a height tolerance.
       if (std::abs(d.z()) > tan_slope * std::hypot(d.x(), d.y()) + noise) {

@@ -36,6 +36,11 @@ struct NoiseRemovalStats {
   double dropped_fraction() const { return pixels ? double(dropped) / double(pixels) : 0.0; }
 };
 
+// Whether p looks above the elevation max_elev (tan_max_elev = tan(max_elev)), decided exactly
+// as atan2f(z, hypotf(x, y)) > max_elev: a sign test away from the boundary, the trigonometry
+// itself within 1e-5 (relative) of it.
+bool above_elevation(const Eigen::Vector3f& p, double max_elev, double tan_max_elev);
+
 class NoiseRemoval {
  public:
   static constexpr std::int32_t kEmpty = -1;

@@ -6,6 +6,55 @@
 namespace emvlio::lidar {
 namespace {
 constexpr double kTwoPi = 6.283185307179586;
+constexpr double kPi = kTwoPi / 2;
+
+// atan(t) / t as a polynomial in s = t^2 on t in [0, 1]: Chebyshev interpolation at seven
+// nodes, written out in powers of s (computed for this project; error < 4.2e-7 rad after the
+// factor t). Horner keeps the dependency chain short, which is what the time is.
+double atan_ratio(double s) {
+  static constexpr double c[] = {0.9999992255890994,  -0.33325678039737955, 0.1987204026837187,
+                                 -0.13447864058730982, 0.08312645301807566, -0.036360430867554375,
+                                 0.007648353930091746};
+  double r = c[6];
+  for (int j = 5; j >= 0; --j) r = r * s + c[j];
+  return r;
+}
+
+// atan2(y, x) within 4.2e-7 rad for finite, not both zero, arguments: one division and a
+// polynomial, several times cheaper than libm's correctly rounded atan2.
+double approx_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double lo = std::min(ax, ay), hi = std::max(ax, ay);
+  const double t = lo / hi;
+  double a = t * atan_ratio(t * t);
+  if (ay > ax) a = kPi / 2 - a;
+  if (x < 0.0) a = kPi - a;
+  return std::signbit(y) ? -a : a;
+}
+
+// The reference: the column of azimuth atan2(y, x) + pi in bins of 2 pi / cols.
+int exact_column(double x, double y, int cols) {
+  return static_cast<int>((std::atan2(y, x) + kTwoPi / 2) * cols / kTwoPi);
+}
+
+// Azimuths this close to a bin boundary are decided by exact_column: over twice the
+// approximation's error.
+constexpr double kAzimuthGuard_rad = 1e-6;
+}  // namespace
+
+int azimuth_column(float x, float y, int cols) {
+  const double dx = x, dy = y;
+  int c;
+  const double hi = std::max(std::abs(dx), std::abs(dy));
+  if (!(hi > 0.0) || !std::isfinite(hi)) {
+    c = exact_column(dx, dy, cols);
+  } else {
+    const double per_rad = cols / kTwoPi;
+    const double u = (approx_atan2(dy, dx) + kPi) * per_rad;
+    const double frac = u - std::floor(u), guard = kAzimuthGuard_rad * per_rad;
+    c = frac < guard || frac > 1.0 - guard ? exact_column(dx, dy, cols) : static_cast<int>(u);
+  }
+  return c >= cols ? c - cols : (c < 0 ? 0 : c);
 }
 
 void RangeImage::configure(const common::LidarParams& lidar) {
@@ -20,11 +69,7 @@ void RangeImage::configure(const common::LidarParams& lidar) {
   xyz_.assign(n, Eigen::Vector3f::Zero());
 }
 
-int RangeImage::column_of(float x, float y) const {
-  const double azimuth = std::atan2(static_cast<double>(y), static_cast<double>(x)) + kTwoPi / 2;
-  const int c = static_cast<int>(azimuth * cols_ / kTwoPi);
-  return c >= cols_ ? c - cols_ : (c < 0 ? 0 : c);
-}
+int RangeImage::column_of(float x, float y) const { return azimuth_column(x, y, cols_); }
 
 // Decides the ring order from the data: the mean elevation of the first ring against the last
 // (sensors disagree: the simulator counts from the bottom, Ouster from the top).

@@ -14,6 +14,11 @@
 
 namespace emvlio::lidar {
 
+// Azimuth column of a direction (x, y) in [0, cols): atan2(y, x) + pi in bins of 2 pi / cols,
+// exactly as libm's atan2 would place it (a fast approximation decides away from the bin
+// boundaries, atan2 itself near them).
+int azimuth_column(float x, float y, int cols);
+
 class RangeImage {
  public:
   RangeImage() = default;

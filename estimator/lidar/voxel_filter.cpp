@@ -26,29 +26,55 @@ std::uint64_t mix(std::uint64_t k) {  // splitmix64 finalizer
 }
 }  // namespace
 
+// The table is sized to the voxels, not to the points (a scan of 100k points fills a few
+// thousand voxels): it stays in cache. It doubles when half full.
+void VoxelFilter::grow(std::size_t capacity) {
+  std::vector<Slot> old(capacity);
+  old.swap(table_);
+  const std::size_t mask = table_.size() - 1;
+  for (std::uint32_t& u : used_) {
+    Slot& s = old[u];
+    std::size_t i = mix(s.key) & mask;
+    while (table_[i].count != 0) i = (i + 1) & mask;
+    table_[i] = s;
+    u = static_cast<std::uint32_t>(i);
+  }
+}
+
+std::size_t VoxelFilter::slot_of(std::uint64_t key) {
+  if (2 * (used_.size() + 1) > table_.size()) grow(2 * table_.size());
+  const std::size_t mask = table_.size() - 1;
+  std::size_t i = mix(key) & mask;
+  while (table_[i].count != 0 && table_[i].key != key) i = (i + 1) & mask;  // linear probing
+  Slot& s = table_[i];
+  if (s.count == 0) {
+    s.key = key;
+    s.sum.setZero();
+    used_.push_back(static_cast<std::uint32_t>(i));
+  }
+  return i;
+}
+
 void VoxelFilter::apply(const PointVector& in, float leaf, PointVector& out) {
   out.clear();
   if (!(leaf > 0.f)) {
     out.assign(in.begin(), in.end());
     return;
   }
-  std::size_t capacity = 1024;
-  while (capacity < 2 * in.size()) capacity *= 2;
-  if (table_.size() < capacity) table_.resize(capacity);
-  const std::size_t mask = table_.size() - 1;
+  if (table_.empty()) table_.resize(1024);
   const float inv_leaf = 1.f / leaf;
   used_.clear();
+  // Neighbouring points of a scan mostly share a voxel: the last one is checked first.
+  std::uint64_t last_key = 0;
+  std::size_t last = table_.size();
   for (const auto& p : in) {
     if (!p.allFinite()) continue;
     const std::uint64_t key = voxel_key(p, inv_leaf);
-    std::size_t i = mix(key) & mask;
-    while (table_[i].count != 0 && table_[i].key != key) i = (i + 1) & mask;  // linear probing
-    Slot& s = table_[i];
-    if (s.count == 0) {
-      s.key = key;
-      s.sum.setZero();
-      used_.push_back(static_cast<std::uint32_t>(i));
+    if (last == table_.size() || key != last_key) {
+      last = slot_of(key);
+      last_key = key;
     }
+    Slot& s = table_[last];
     ++s.count;
     s.sum += p.cast<double>();
   }

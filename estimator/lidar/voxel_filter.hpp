@@ -26,6 +26,9 @@ class VoxelFilter {
     std::uint32_t count = 0;  // 0 = empty
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   };
+  std::size_t slot_of(std::uint64_t key);  // finds or opens the key's slot
+  void grow(std::size_t capacity);
+
   std::vector<Slot> table_;
   std::vector<std::uint32_t> used_;  // occupied slots, for reset and output
 };

@@ -176,31 +176,47 @@ TEST(FeatureExtractor, OutputIsInTheBodyFrame) {
     ASSERT_LT((body.planar[i] - (T.cast<float>() * lidar_frame.planar[i])).norm(), 1e-5f);
 }
 
-TEST(VoxelFilter, MatchesBruteForceCentroids) {
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<float> u(-20.f, 20.f);
-  PointVector in(5000);
-  for (auto& p : in) p = Point(u(rng), u(rng), u(rng) * 0.1f);
-  const float leaf = 1.5f;
-  std::map<std::tuple<long, long, long>, std::pair<Eigen::Vector3d, int>> voxels;
+using VoxelKey = std::tuple<long, long, long>;
+VoxelKey brute_key(const Point& p, float leaf) {
+  return {std::lround(std::floor(p.x() / leaf)), std::lround(std::floor(p.y() / leaf)),
+          std::lround(std::floor(p.z() / leaf))};
+}
+
+// One filter object for every case, so the table grows and is reused across calls.
+void expect_brute_force_centroids(VoxelFilter& f, const PointVector& in, float leaf) {
+  std::map<VoxelKey, std::pair<Eigen::Vector3d, int>> voxels;
   for (const auto& p : in) {
-    auto key = std::make_tuple(std::lround(std::floor(p.x() / leaf)), std::lround(std::floor(p.y() / leaf)),
-                               std::lround(std::floor(p.z() / leaf)));
-    auto& v = voxels.try_emplace(key, Eigen::Vector3d::Zero(), 0).first->second;
+    auto& v = voxels.try_emplace(brute_key(p, leaf), Eigen::Vector3d::Zero(), 0).first->second;
     v.first += p.cast<double>();
     v.second += 1;
   }
-  VoxelFilter f;
   PointVector out;
   f.apply(in, leaf, out);
   ASSERT_EQ(out.size(), voxels.size());
   for (const auto& q : out) {
-    auto key = std::make_tuple(std::lround(std::floor(q.x() / leaf)), std::lround(std::floor(q.y() / leaf)),
-                               std::lround(std::floor(q.z() / leaf)));
-    const auto it = voxels.find(key);
+    const auto it = voxels.find(brute_key(q, leaf));
     ASSERT_NE(it, voxels.end());
     EXPECT_LT((q.cast<double>() - it->second.first / it->second.second).norm(), 1e-4);
   }
+}
+
+TEST(VoxelFilter, MatchesBruteForceCentroids) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-20.f, 20.f);
+  VoxelFilter f;
+  PointVector in(5000);
+  for (auto& p : in) p = Point(u(rng), u(rng), u(rng) * 0.1f);
+  expect_brute_force_centroids(f, in, 1.5f);
+  PointVector many(60000);  // ~60k voxels: the table doubles several times in one call
+  for (auto& p : many) p = Point(u(rng), u(rng), u(rng));
+  expect_brute_force_centroids(f, many, 0.05f);
+  PointVector ring;  // a scan ring: long runs of neighbours in one voxel, voxels revisited
+  for (int i = 0; i < 20000; ++i) {
+    const float a = 0.001f * i;
+    ring.emplace_back(10.f * std::cos(a), 10.f * std::sin(a), 0.01f * (i % 7));
+  }
+  expect_brute_force_centroids(f, ring, 0.4f);
+  expect_brute_force_centroids(f, in, 1.5f);  // and back to a small cloud
 }
 
 TEST(LidarFrontend, ProcessesAScanDeterministically) {

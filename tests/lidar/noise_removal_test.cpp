@@ -230,3 +230,31 @@ TEST(NoiseRemoval, ClustersWrapAroundAzimuth) {
 
 }  // namespace
 }  // namespace emvlio::lidar
+
+namespace emvlio::lidar {
+namespace {
+
+// The ground search stops at the first pixel looking above max_ring_elevation; the sign test
+// must stop exactly where atan2f did, also for points right at that elevation.
+TEST(NoiseRemoval, ElevationTestEqualsTheAtan2Test) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(-40.f, 40.f);
+  std::uniform_real_distribution<double> e(-0.8, 0.8);
+  int mismatches = 0;
+  for (const double max_elev : {0.0, -0.1, 0.05, 0.3, -0.7, 1.52, -1.5707963267948966}) {
+    const double t = std::tan(max_elev);
+    for (int i = 0; i < 100000; ++i) {
+      const float x = u(rng), y = u(rng);
+      // Half the points sit at the threshold elevation itself (to float precision).
+      const double elev = i % 2 ? e(rng) : max_elev;
+      const float z = i % 2 ? u(rng) : static_cast<float>(std::tan(elev) * std::hypot(x, y));
+      const Eigen::Vector3f p(x, y, z);
+      const bool expected = std::atan2(p.z(), std::hypot(p.x(), p.y())) > max_elev;
+      mismatches += above_elevation(p, max_elev, t) != expected;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+}  // namespace
+}  // namespace emvlio::lidar

@@ -1,6 +1,7 @@
 #include "estimator/lidar/range_image.hpp"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -24,6 +25,38 @@ TEST(RangeImage, EveryBeamLandsInItsRingAndColumn) {
     ASSERT_EQ(image.point_index(px), static_cast<std::int32_t>(i));
     EXPECT_NEAR(image.range(px), std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), 1e-4);
   }
+}
+
+// The oracle: libm's atan2, as the column was defined before the fast path.
+int reference_column(float x, float y, int cols) {
+  const double two_pi = 6.283185307179586;
+  const int c = static_cast<int>((std::atan2(double(y), double(x)) + two_pi / 2) * cols / two_pi);
+  return c >= cols ? c - cols : (c < 0 ? 0 : c);
+}
+
+TEST(RangeImage, FastAzimuthColumnEqualsTheAtan2Column) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-60.f, 60.f);
+  int mismatches = 0;
+  for (const int cols : {512, 1024, 2048, 1800}) {
+    for (int i = 0; i < 300000; ++i) {  // anywhere, and tiny or huge magnitudes
+      const float scale = i % 3 == 0 ? 1e-3f : (i % 3 == 1 ? 1.f : 1e3f);
+      const float x = scale * u(rng), y = scale * u(rng);
+      mismatches += azimuth_column(x, y, cols) != reference_column(x, y, cols);
+    }
+    for (int c = 0; c <= cols; ++c) {  // on and a hair beside every bin boundary
+      const double a = -M_PI + 2 * M_PI * c / cols;
+      for (const double eps : {0.0, 1e-9, -1e-9, 1e-7, -1e-7, 1e-6, -1e-6}) {
+        const float x = static_cast<float>(20.0 * std::cos(a + eps));
+        const float y = static_cast<float>(20.0 * std::sin(a + eps));
+        mismatches += azimuth_column(x, y, cols) != reference_column(x, y, cols);
+      }
+    }
+    for (const float x : {0.f, -0.f, 1.f, -1.f, 5e-39f})  // axes, signed zeros, denormals
+      for (const float y : {0.f, -0.f, 1.f, -1.f, 5e-39f})
+        mismatches += azimuth_column(x, y, cols) != reference_column(x, y, cols);
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(RangeImage, RingZeroAtTopIsFlipped) {
