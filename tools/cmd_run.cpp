@@ -57,7 +57,7 @@ int run_run(const Args& args) {
                      "evaluation.json (with ground truth) and the effective config (config.yaml,\n"
                      "rig.yaml) into --out. Exits 1 when the estimator gave up.");
   p.option("--config", a.config, "estimator tuning YAML", "FILE")
-      .option("--rig", a.rig, "sensor rig YAML (default: the input's rig.yaml or the simulator rig)", "FILE")
+      .option("--rig", a.rig, "sensor rig YAML or a shipped rig's name (default: the input's rig.yaml or the simulator rig)", "FILE")
       .option("--input", a.input, "ROS1 bag or sequence folder", "PATH")
       .option("--scenario", a.scenario, "simulator scenario name or YAML instead of --input", "NAME")
       .repeated("--scenario-set", a.scenario_sets, "override a scenario key (duration_s=30)", "KEY=VALUE")
@@ -69,7 +69,7 @@ int run_run(const Args& args) {
   if (a.out.empty()) throw UsageError("--out is required");
   if (a.input.empty() == a.scenario.empty()) throw UsageError("give exactly one of --input or --scenario");
   const runner::InputSpec spec = input_spec(a);
-  if (a.rig.empty()) a.rig = runner::default_rig_path(spec, default_config_dir());
+  a.rig = a.rig.empty() ? runner::default_rig_path(spec, default_config_dir()) : rig_path(a.rig);
   const runner::RunConfig cfg = runner::load_run_config(a.config, a.rig, a.sets);
   std::filesystem::create_directories(a.out);
   runner::write_effective_config(cfg, a.out);

@@ -144,7 +144,7 @@ int run_sim(const Args& args) {
       .option("--format", a.format, "folder | bag", "FORMAT")
       .option("--seed", a.seed, "sensor noise seed (default: the scenario's)")
       .option("--cameras", a.cameras, "cameras to render: all | none | id,id,...", "LIST")
-      .option("--rig", a.rig, "sensor rig YAML", "FILE")
+      .option("--rig", a.rig, "sensor rig YAML or a shipped rig's name (ncd_multi)", "FILE")
       .repeated("--set", a.sets, "override a scenario key (rig keys as rig.a.b=v)", "KEY=VALUE")
       .option("--preview", a.preview, "also write a top view and camera frames (PNG) here", "DIR")
       .option("--preview-at", a.preview_at_s, "time of the preview frames [s] (default: mid-run)");
@@ -158,7 +158,7 @@ int run_sim(const Args& args) {
     if (o.key_path.rfind("rig.", 0) == 0) o.key_path = o.key_path.substr(4), rig_sets.push_back(o);
     else scenario_sets.push_back(o);
   }
-  const auto rig = io::load_params_file<common::RigParams>(a.rig, rig_sets);
+  const auto rig = io::load_params_file<common::RigParams>(rig_path(a.rig), rig_sets);
   const sim::ScenarioParams scenario = sim::load_scenario(a.scenario, scenario_sets);
   const auto sim = std::make_shared<const sim::Simulation>(scenario, rig);
   if (!a.preview.empty()) write_previews(*sim, a.preview, a.preview_at_s >= 0 ? a.preview_at_s : 0.5 * scenario.duration_s);

@@ -17,4 +17,10 @@ const std::vector<Subcommand>& subcommands() {
 
 std::string default_config_dir() { return EMVLIO_CONFIG_DIR; }
 
+std::string rig_path(const std::string& name_or_file) {
+  const bool is_name = !name_or_file.empty() && name_or_file.find('/') == std::string::npos &&
+                       name_or_file.find(".yaml") == std::string::npos;
+  return is_name ? default_config_dir() + "/rigs/" + name_or_file + ".yaml" : name_or_file;
+}
+
 }  // namespace emvlio::tools

@@ -26,5 +26,7 @@ int run_rig(const Args& args);
 
 // Where the shipped config/ folder is (the source tree this binary was built from).
 std::string default_config_dir();
+// A shipped rig's name (ncd_multi) as its file under config/rigs; a path stays as it is.
+std::string rig_path(const std::string& name_or_file);
 
 }  // namespace emvlio::tools

@@ -26,3 +26,11 @@ add_test(NAME cli.binary_does_not_link_libgl
   COMMAND sh -c "! ldd $<TARGET_FILE:emvlio> | grep -E 'libGL\\.so|libOpenGL\\.so'")
 add_test(NAME layering.include_rule COMMAND ${PROJECT_SOURCE_DIR}/tools/check_layering.sh)
 set_tests_properties(cli.binary_does_not_link_libgl layering.include_rule PROPERTIES LABELS unit)
+
+# A scenario whose faults name cameras by role runs on a rig given by name whose camera ids
+# differ (ncd_multi: cam0 / cam3 / cam4 with roles front / right / left).
+add_test(NAME cli.scenario_faults_by_role_on_a_named_rig
+  COMMAND emvlio run --scenario ci_faults --scenario-set duration_s=3 --rig ncd_multi
+          --cameras left,front --out ${PROJECT_BINARY_DIR}/test_output/cli_roles)
+set_tests_properties(cli.scenario_faults_by_role_on_a_named_rig PROPERTIES LABELS render TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "results in")

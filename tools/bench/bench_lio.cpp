@@ -137,10 +137,10 @@ int run_bench_lio(const Args& args) {
       .option("--methods", methods, "which of A B C D to run (e.g. AD)", "LETTERS")
       .option("--duration", duration_s, "simulate only the first S seconds (0: all)")
       .option("--config", config, "estimator tuning YAML", "FILE")
-      .option("--rig", rig, "sensor rig YAML", "FILE")
+      .option("--rig", rig, "sensor rig YAML or a shipped rig's name (ncd_multi)", "FILE")
       .repeated("--set", sets, "override a config key (rig keys as rig.a.b=v)", "KEY=VALUE");
   if (!p.parse(args)) return 0;
-  const runner::RunConfig cfg = runner::load_run_config(config, rig, sets);
+  const runner::RunConfig cfg = runner::load_run_config(config, rig_path(rig), sets);
   std::vector<io::ConfigOverride> scenario_sets;
   if (duration_s > 0) scenario_sets.push_back({"duration_s", std::to_string(duration_s)});
   auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(scenario, scenario_sets),
