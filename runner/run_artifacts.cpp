@@ -47,6 +47,11 @@ nlohmann::json scan_json(const ScanRow& s) {
                       {"keyframe", s.keyframe},
                       {"guess_from_provider", s.guess_from_provider},
                       {"health", odometry::health_name(s.health)}};
+  if (!s.match_status.empty()) {
+    e["match"] = s.match_status;
+    e["inlier_fraction"] = s.inlier_fraction;
+    e["min_relative_eigenvalue"] = s.min_relative_eigenvalue;
+  }
   if (!s.event.empty()) e["event"] = s.event;
   return e;
 }
@@ -58,6 +63,9 @@ nlohmann::json counters_json(const odometry::OdometryCounters& c) {
           {"scans_processed", c.scans_processed},
           {"scans_skipped_initializing", c.scans_skipped_initializing},
           {"scans_degraded", c.scans_degraded},
+          {"scans_match_ok", c.scans_match_ok},
+          {"scans_match_degenerate", c.scans_match_degenerate},
+          {"scans_match_failed", c.scans_match_failed},
           {"scans_after_failure", c.scans_after_failure},
           {"camera_images", c.camera_images},
           {"reinitializations", c.reinitializations},

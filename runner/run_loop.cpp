@@ -42,6 +42,9 @@ ScanRow row_of(const odometry::ScanReport& s) {
   r.knn_reuses = s.knn_reuses;
   r.correspondences = static_cast<std::int32_t>(s.correspondences);
   r.degenerate = s.degenerate;
+  r.match_status = s.match_status;
+  r.inlier_fraction = static_cast<float>(s.inlier_fraction);
+  r.min_relative_eigenvalue = static_cast<float>(s.min_relative_eigenvalue);
   r.keyframe = s.keyframe;
   r.guess_from_provider = s.guess_from_provider;
   r.health = s.health;

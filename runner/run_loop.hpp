@@ -27,6 +27,9 @@ struct ScanRow {
   std::int64_t knn_reuses = 0;
   std::int32_t correspondences = 0;
   bool degenerate = false;
+  std::string match_status;
+  float inlier_fraction = 0;
+  float min_relative_eigenvalue = 0;
   bool keyframe = false;
   bool guess_from_provider = false;
   odometry::Health health = odometry::Health::kOk;

@@ -103,6 +103,10 @@ MatchVerdict LioPipeline::judge(const registration::ScanMatchResult& match,
                std::to_string(match.edge_correspondences + match.planar_correspondences) + ")";
     return v;
   }
+  if (match.status == registration::ScanMatchStatus::kFailed) {
+    v.reason = "scan match failed: " + match.failure;
+    return v;
+  }
   const Eigen::Isometry3d d = guess.inverse() * match.T_world_imu;
   const auto& h = params_.lio.health;
   if (d.translation().norm() > h.max_correction_m ||

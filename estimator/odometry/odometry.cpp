@@ -49,6 +49,9 @@ ScanReport report_of(const LioScanResult& r) {
     report.match_ok = m.ok;
     report.converged = m.converged;
     report.degenerate = m.degenerate;
+    report.match_status = registration::scan_match_status_name(m.status);
+    report.inlier_fraction = m.inlier_fraction;
+    report.min_relative_eigenvalue = m.min_relative_eigenvalue;
   }
   if (r.smoother) report.smoother_iterations = r.smoother->iterations;
   return report;
@@ -144,6 +147,7 @@ ScanReport Odometry::process_scan(const TimedScan& scan) {
   const LioScanResult r = lio_.process(scan.scan, scan.end, sync_.imu(), state_, guess_provider_);
   sync_.drop_imu_before(scan.end - common::kNanosPerSecond);  // keep 1 s for re-initialization
   ScanReport report = report_of(r);
+  if (r.match) count_verdict(r.match->status);
   if (r.first_scan) {
     state_ = r.predicted;
     health_ = Health::kOk;
@@ -158,6 +162,15 @@ ScanReport Odometry::process_scan(const TimedScan& scan) {
   if (r.keyframe) add_keyframe_to_map_sample(r.first_scan ? r.guess : r.match->T_world_imu);
   last_pose_ = common::StampedPose{report.stamp, report.T_world_imu};
   return report;
+}
+
+void Odometry::count_verdict(registration::ScanMatchStatus status) {
+  OdometryCounters& c = record_.counters();
+  switch (status) {
+    case registration::ScanMatchStatus::kOk: ++c.scans_match_ok; return;
+    case registration::ScanMatchStatus::kDegenerate: ++c.scans_match_degenerate; return;
+    case registration::ScanMatchStatus::kFailed: ++c.scans_match_failed; return;
+  }
 }
 
 void Odometry::apply(const HealthDecision& decision, const LioScanResult& r, ScanReport& report) {

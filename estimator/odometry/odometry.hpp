@@ -73,6 +73,7 @@ class Odometry {
   std::vector<ScanReport> drain(bool force);
   bool try_initialize(const common::LidarScan& scan);
   ScanReport process_scan(const TimedScan& scan);
+  void count_verdict(registration::ScanMatchStatus status);
   void apply(const HealthDecision& decision, const LioScanResult& r, ScanReport& report);
   common::NavState reinitialized_state(const Eigen::Isometry3d& T_world_imu,
                                        common::Timestamp stamp) const;

@@ -27,6 +27,9 @@ struct ScanReport {
   bool match_ok = false;
   bool converged = false;
   bool degenerate = false;
+  std::string match_status;       // ok | degenerate | failed ("" without a match)
+  double inlier_fraction = 0.0;   // of the match's feature points
+  double min_relative_eigenvalue = 0.0;  // the match's least constrained direction
   bool keyframe = false;
   bool guess_from_provider = false;  // scan matching started from the InitialGuessProvider's pose
   int smoother_iterations = 0;
@@ -59,6 +62,10 @@ struct OdometryCounters {
   std::int64_t scans_processed = 0;
   std::int64_t scans_skipped_initializing = 0;
   std::int64_t scans_degraded = 0;
+  // The scan matches' verdicts (registration::ScanMatchStatus): a failed match is not used.
+  std::int64_t scans_match_ok = 0;
+  std::int64_t scans_match_degenerate = 0;
+  std::int64_t scans_match_failed = 0;
   std::int64_t camera_images = 0;
   std::int64_t reinitializations = 0;
   std::int64_t scans_after_failure = 0;  // received after the estimator gave up (not processed)

@@ -32,10 +32,23 @@ struct ScanMatchParams {
   // (LIO-SAM: 0.05 deg and 0.05 cm).
   double convergence_rotation_rad = 8.726646259971648e-4;
   double convergence_translation_m = 5e-4;
-  // Degeneracy (Zhang et al. 2016, as LIO-SAM): eigen-directions of J^T J with an eigenvalue
-  // below this at the first iteration are not updated.
-  double degeneracy_eigenvalue = 100.0;
-  int min_correspondences = 50;  // fewer: the iteration stops, result not ok
+  // Degeneracy (Zhang, Kaess, Singh 2016), judged relative to the problem: J^T W J is scaled
+  // to information per unit weight (translation) and per unit weight and mean squared lever
+  // arm (rotation), so its eigenvalues lie in [0, ~1] whatever the number of correspondences
+  // or the size of the scene. Eigen-directions below this get no update; judged again at
+  // every linearization.
+  double degeneracy_relative_eigenvalue = 0.01;
+  int min_correspondences = 50;  // fewer: the iteration stops, the match failed
+  // The verdict (ScanMatchStatus): a match is failed when, at its last linearization, fewer
+  // than min_inlier_fraction of the feature points lie within inlier_distance_m of their line
+  // or plane, or the weighted RMS residual exceeds max_rms_residual_m, or it stopped without
+  // converging while its last step was still unconverged_step_factor x the thresholds (1: any
+  // match that did not converge within max_iterations; on the simulator's walks none needs
+  // more than 10 iterations, while a match 1 m off can run out of them at a 0.15 m RMS).
+  double inlier_distance_m = 0.1;
+  double min_inlier_fraction = 0.2;
+  double max_rms_residual_m = 0.15;
+  double unconverged_step_factor = 1.0;
   // Reused neighbourhoods (neighbor_cache.hpp): each point keeps neighbourhood_extra more
   // candidates than `neighbors`, within max_neighbor_distance_m + neighbourhood_margin_m, and
   // later iterations answer from them when that is provably exact. Same correspondences, far
@@ -56,8 +69,12 @@ struct ScanMatchParams {
     v.field("lm_lambda", lm_lambda, common::Limits<double>{0.0, 1e6});
     v.degrees("convergence_rotation_deg", convergence_rotation_rad, common::Limits<double>{0.0, 10.0});
     v.field("convergence_translation_m", convergence_translation_m, common::Limits<double>{0.0, 1.0});
-    v.field("degeneracy_eigenvalue", degeneracy_eigenvalue, common::Limits<double>{0.0, 1e9});
+    v.field("degeneracy_relative_eigenvalue", degeneracy_relative_eigenvalue, common::Limits<double>{0.0, 1.0});
     v.field("min_correspondences", min_correspondences, common::Limits<int>{6, 1000000});
+    v.field("inlier_distance_m", inlier_distance_m, common::Limits<double>{1e-6, 100.0});
+    v.field("min_inlier_fraction", min_inlier_fraction, common::Limits<double>{0.0, 1.0});
+    v.field("max_rms_residual_m", max_rms_residual_m, common::Limits<double>{1e-6, 100.0});
+    v.field("unconverged_step_factor", unconverged_step_factor, common::Limits<double>{1.0, 1e9});
     v.field("reuse_neighborhoods", reuse_neighborhoods);
     v.field("neighborhood_extra", neighborhood_extra, common::Limits<int>{0, 50});
     v.field("neighborhood_margin_m", neighborhood_margin_m, common::Limits<double>{0.0, 10.0});

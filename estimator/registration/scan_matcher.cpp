@@ -1,7 +1,9 @@
 #include "estimator/registration/scan_matcher.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -15,6 +17,15 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 }  // namespace
+
+const char* scan_match_status_name(ScanMatchStatus s) {
+  switch (s) {
+    case ScanMatchStatus::kOk: return "ok";
+    case ScanMatchStatus::kDegenerate: return "degenerate";
+    case ScanMatchStatus::kFailed: return "failed";
+  }
+  return "failed";
+}
 
 double ScanMatcher::huber(double r) const {
   const double a = std::abs(r);
@@ -90,6 +101,8 @@ ScanMatcher::Normal ScanMatcher::linearize(const common::PointVector& edges,
     n.g.noalias() += w * J3.transpose() * r;
     n.weighted_sq += w * r.squaredNorm();
     n.weight_sum += w;
+    n.weighted_lever_sq += w * edges[m.index].cast<double>().squaredNorm();
+    n.inliers += r.norm() <= params_.inlier_distance_m;
   }
   for (const auto& m : plane_matches_) {
     const double r = plane_residual(m.plane, T, planar[m.index].cast<double>(), &J1);
@@ -98,9 +111,61 @@ ScanMatcher::Normal ScanMatcher::linearize(const common::PointVector& edges,
     n.g.noalias() += (w * r) * J1.transpose();
     n.weighted_sq += w * r * r;
     n.weight_sum += w;
+    n.weighted_lever_sq += w * planar[m.index].cast<double>().squaredNorm();
+    n.inliers += std::abs(r) <= params_.inlier_distance_m;
   }
   n.count = edge_matches_.size() + plane_matches_.size();
   return n;
+}
+
+// The projection of a step off the directions the correspondences do not constrain. H is
+// scaled by S = diag(1/sqrt(W) I3, 1/sqrt(W l2) I3), W the weight sum and l2 the weighted mean
+// squared lever arm: a unit normal gives translation information <= 1 per correspondence and
+// rotation information <= |p|^2, so the scaled eigenvalues are fractions of the best possible
+// (a direction every correspondence constrains fully is 1). The projection acts in the scaled
+// coordinates: xi = S P_s S^-1 xi.
+common::Matrix6d ScanMatcher::degeneracy_projection(const Normal& n, ScanMatchResult& result) const {
+  const double W = std::max(n.weight_sum, 1e-12);
+  const double lever_sq = std::max(n.weighted_lever_sq / W, 1e-12);
+  common::Vector6d s;
+  s << Eigen::Vector3d::Constant(1.0 / std::sqrt(W)), Eigen::Vector3d::Constant(1.0 / std::sqrt(W * lever_sq));
+  const common::Matrix6d Hs = s.asDiagonal() * n.H * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig(Hs);
+  result.min_relative_eigenvalue = eig.eigenvalues()(0);
+  result.degenerate_directions = 0;
+  common::Matrix6d Ps = common::Matrix6d::Zero();
+  for (int j = 0; j < 6; ++j) {
+    if (eig.eigenvalues()(j) < params_.degeneracy_relative_eigenvalue) {
+      ++result.degenerate_directions;
+      continue;
+    }
+    Ps += eig.eigenvectors().col(j) * eig.eigenvectors().col(j).transpose();
+  }
+  result.degenerate = result.degenerate_directions > 0;
+  if (!result.degenerate) return common::Matrix6d::Identity();
+  return s.asDiagonal() * Ps * s.cwiseInverse().asDiagonal();
+}
+
+// The verdict from the last linearization; `last_step_ratio` is the last step over the
+// convergence thresholds (the larger of rotation and translation).
+void ScanMatcher::judge(const Normal& n, double last_step_ratio, std::size_t points,
+                        ScanMatchResult& result) const {
+  std::ostringstream why;
+  result.inlier_fraction = points ? static_cast<double>(n.inliers) / static_cast<double>(points) : 0.0;
+  if (!result.ok)
+    why << "too few correspondences (" << n.count << " < " << params_.min_correspondences << ")";
+  else if (result.inlier_fraction < params_.min_inlier_fraction)
+    why << "inlier fraction " << result.inlier_fraction << " < " << params_.min_inlier_fraction;
+  else if (result.rms_residual_m > params_.max_rms_residual_m)
+    why << "RMS residual " << result.rms_residual_m << " m > " << params_.max_rms_residual_m << " m";
+  else if (!result.converged && last_step_ratio > params_.unconverged_step_factor)
+    why << "not converged in " << result.iterations << " iterations (last step " << last_step_ratio
+        << " x the threshold)";
+  result.failure = why.str();
+  if (!result.failure.empty())
+    result.status = ScanMatchStatus::kFailed;
+  else
+    result.status = result.degenerate ? ScanMatchStatus::kDegenerate : ScanMatchStatus::kOk;
 }
 
 ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const common::PointVector& planar,
@@ -110,8 +175,8 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
   const auto start = Clock::now();
   ScanMatchResult result;
   Eigen::Isometry3d T = initial_guess;
-  common::Matrix6d P = common::Matrix6d::Identity();  // projection off degenerate directions
   bool reuse = false;
+  double last_step_ratio = 0.0;
   Normal n;
   start_caches(edges.size(), planar.size());
   for (int it = 0; it < params_.max_iterations; ++it) {
@@ -123,24 +188,15 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
       break;
     }
     result.ok = true;
-    if (it == 0) {
-      Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig(n.H);
-      result.min_eigenvalue = eig.eigenvalues()(0);
-      P.setZero();
-      for (int j = 0; j < 6; ++j) {
-        if (eig.eigenvalues()(j) < params_.degeneracy_eigenvalue) {
-          result.degenerate = true;
-          continue;
-        }
-        P += eig.eigenvectors().col(j) * eig.eigenvectors().col(j).transpose();
-      }
-    }
+    const common::Matrix6d P = degeneracy_projection(n, result);
     common::Matrix6d A = n.H;
     A.diagonal() += params_.lm_lambda * n.H.diagonal() + common::Vector6d::Constant(1e-9);
     const common::Vector6d xi = P * A.ldlt().solve(-n.g);
     T = T * common::se3_exp(xi);
     T.linear() = common::orthonormalize(T.linear());
     const double d_rho = xi.head<3>().norm(), d_phi = xi.tail<3>().norm();
+    last_step_ratio = std::max(d_rho / std::max(params_.convergence_translation_m, 1e-12),
+                               d_phi / std::max(params_.convergence_rotation_rad, 1e-12));
     if (d_rho < params_.convergence_translation_m && d_phi < params_.convergence_rotation_rad) {
       result.converged = true;
       break;
@@ -160,6 +216,9 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
     result.hessian = n.H;
     result.rms_residual_m = std::sqrt(n.weighted_sq / std::max(1e-12, n.weight_sum));
   }
+  const bool edges_usable = edge_map && edge_map->size() >= static_cast<std::size_t>(params_.neighbors);
+  const bool planar_usable = planar_map && planar_map->size() >= static_cast<std::size_t>(params_.neighbors);
+  judge(n, last_step_ratio, (edges_usable ? edges.size() : 0) + (planar_usable ? planar.size() : 0), result);
   result.optimization_ms = ms_between(start, Clock::now());
   return result;
 }

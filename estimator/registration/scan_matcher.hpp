@@ -5,15 +5,19 @@
 // every transformed edge / planar point and fit a line / plane (feature_fit.hpp); otherwise
 // reuse the last correspondences; (2) one damped Gauss-Newton step on SE(3),
 //   (H + lambda diag(H)) xi = -g,  H = sum w J^T J,  g = sum w J^T r,  T <- T exp(xi),
-// with Huber weights w; (3) at the first iteration the eigen-directions of H with eigenvalue
-// below degeneracy_eigenvalue are found and every later step is projected off them (Zhang,
-// Kaess, Singh 2016; LIO-SAM). Converged when |d phi| and |d rho| fall below their thresholds.
+// with Huber weights w; (3) at every linearization the eigen-directions of the scaled H
+// (information per correspondence, rotation per squared lever arm) below
+// degeneracy_relative_eigenvalue are found and the step is projected off them (Zhang, Kaess,
+// Singh 2016), so the initial guess is kept where the scan says nothing. Converged when
+// |d phi| and |d rho| fall below their thresholds. The verdict (ok | degenerate | failed)
+// comes from the correspondence count, the inlier fraction, the residual and convergence.
 // The NNS condition (paper Sec. III-C): the search is skipped in iteration i when the step of
 // iteration i-1 was below alpha x the convergence thresholds. Iterations that do search take
 // each point's neighbours from its cached candidates where that is provably the exact answer
 // (neighbor_cache.hpp), and keep its line / plane fit when the neighbours did not change.
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,18 +31,28 @@
 
 namespace emvlio::registration {
 
+// What a match can be trusted for: kOk, kDegenerate (aligned in the constrained directions,
+// the guess kept in the others) or kFailed (too few correspondences or inliers, a large
+// residual, or still moving when the iterations ran out: the pose must not be used).
+enum class ScanMatchStatus { kOk, kDegenerate, kFailed };
+const char* scan_match_status_name(ScanMatchStatus s);
+
 struct ScanMatchResult {
   Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();
+  ScanMatchStatus status = ScanMatchStatus::kFailed;
+  std::string failure;      // why kFailed ("" otherwise)
   bool ok = false;          // enough correspondences at every iteration
   bool converged = false;   // stopped on the increment threshold
-  bool degenerate = false;  // some eigen-direction was below degeneracy_eigenvalue
+  bool degenerate = false;  // some direction was below the relative eigenvalue at the end
+  int degenerate_directions = 0;  // at the last linearization
+  double inlier_fraction = 0.0;   // feature points within inlier_distance_m at the end
   int iterations = 0;
   int nns_calls = 0;             // iterations that ran the neighbour search
   std::int64_t knn_queries = 0;  // single k-NN searches of a map
   std::int64_t knn_reuses = 0;   // k-NN answers given exactly from a point's cached candidates
   std::size_t edge_correspondences = 0;    // of the last iteration
   std::size_t planar_correspondences = 0;
-  double min_eigenvalue = 0.0;   // of J^T J at the first iteration
+  double min_relative_eigenvalue = 0.0;  // of the scaled J^T W J at the last linearization
   double rms_residual_m = 0.0;   // weighted, at the last linearization
   // Gauss-Newton information J^T W J at the last linearization, in the tangent of the right
   // perturbation T exp(xi), xi = (rho, phi): which directions the scan constrains.
@@ -75,7 +89,9 @@ class ScanMatcher {
     common::Vector6d g = common::Vector6d::Zero();
     double weighted_sq = 0.0;
     double weight_sum = 0.0;
+    double weighted_lever_sq = 0.0;  // sum w |p|^2: the scale of the rotation information
     std::size_t count = 0;
+    std::size_t inliers = 0;  // |r| <= inlier_distance_m
   };
 
   void start_caches(std::size_t edges, std::size_t planar);
@@ -87,6 +103,8 @@ class ScanMatcher {
   Normal linearize(const common::PointVector& edges, const common::PointVector& planar,
                    const Eigen::Isometry3d& T) const;
   double huber(double r) const;
+  common::Matrix6d degeneracy_projection(const Normal& n, ScanMatchResult& result) const;
+  void judge(const Normal& n, double last_step_ratio, std::size_t points, ScanMatchResult& result) const;
 
   ScanMatchParams params_;
   NnsSkipParams nns_skip_;

@@ -39,6 +39,14 @@ common::PointVector room(float step) {
   return pts;
 }
 
+// The z = 0 plane over [lo, hi]^2, sampled every `step` metres.
+common::PointVector floor_grid(float lo, float hi, float step) {
+  common::PointVector pts;
+  for (float a = lo; a <= hi; a += step)
+    for (float b = lo; b <= hi; b += step) pts.emplace_back(a, b, 0.f);
+  return pts;
+}
+
 common::PointVector room_edges(float step) {
   common::PointVector pts;
   for (float z = 0; z <= 3; z += step)
@@ -97,6 +105,8 @@ TEST(ScanMatcher, RecoversThePoseFromPerturbedStarts) {
     EXPECT_TRUE(r.ok);
     EXPECT_TRUE(r.converged) << "trial " << trial << " iterations " << r.iterations;
     EXPECT_FALSE(r.degenerate);
+    EXPECT_EQ(r.status, ScanMatchStatus::kOk) << r.failure;
+    EXPECT_GT(r.inlier_fraction, 0.8);
     EXPECT_LT(translation_error(r.T_world_imu, f.T_true), 0.01) << "trial " << trial;
     EXPECT_LT(rotation_error(r.T_world_imu, f.T_true), 0.1 * M_PI / 180) << "trial " << trial;
     EXPECT_GT(r.edge_correspondences, 10u);
@@ -164,26 +174,73 @@ TEST(ScanMatcher, ReusedNeighbourhoodsGiveTheIdenticalMatchWithFewerSearches) {
 
 TEST(ScanMatcher, FlatGroundIsDegenerateAndKeepsTheGuessInFreeDirections) {
   testing::GridMap ground(1.0f);
-  common::PointVector g;
-  for (float a = -10; a <= 10; a += 0.1f)
-    for (float b = -10; b <= 10; b += 0.1f) g.emplace_back(a, b, 0.f);
-  ground.insert(g);
+  ground.insert(floor_grid(-10.f, 10.f, 0.1f));
   std::mt19937 rng(1);
   const Eigen::Isometry3d T_true = Eigen::Isometry3d::Identity();
-  common::PointVector sub;
-  for (float a = -8; a <= 8; a += 0.5f)
-    for (float b = -8; b <= 8; b += 0.5f) sub.emplace_back(a, b, 0.f);
-  const auto scan = body_points(sub, T_true, rng, 0.0);
+  const auto scan = body_points(floor_grid(-8.f, 8.f, 0.5f), T_true, rng, 0.0);
   Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
   guess.translation() = Eigen::Vector3d(0.3, -0.2, 0.2);  // x, y free; z constrained
   ScanMatcher matcher;
   const auto r = matcher.match({}, scan, nullptr, &ground, guess);
   EXPECT_TRUE(r.degenerate);
+  EXPECT_EQ(r.status, ScanMatchStatus::kDegenerate);
   EXPECT_NEAR(r.T_world_imu.translation().z(), 0.0, 1e-3);
   EXPECT_NEAR(r.T_world_imu.translation().x(), 0.3, 1e-6);
   EXPECT_NEAR(r.T_world_imu.translation().y(), -0.2, 1e-6);
   // x, y and yaw are unobservable on a plane: the information has (almost) nothing along x.
   EXPECT_LT(r.hessian(0, 0), 1e-6 * r.hessian(2, 2));
+}
+
+// The relative degeneracy test does not depend on how many correspondences there are: the
+// same floor sampled 16x more densely gives the same scaled eigenvalues (an absolute
+// threshold on J^T J would flip between them), and it is judged at every linearization.
+TEST(ScanMatcher, RelativeDegeneracyIsIndependentOfThePointCount) {
+  testing::GridMap ground(1.0f);
+  ground.insert(floor_grid(-10.f, 10.f, 0.1f));
+  std::mt19937 rng(3);
+  auto floor = [&](float step) {
+    return body_points(floor_grid(-8.f, 8.f, step), Eigen::Isometry3d::Identity(), rng, 0.002);
+  };
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
+  guess.translation().z() = 0.1;
+  ScanMatcher matcher;
+  const auto sparse = matcher.match({}, floor(2.0f), nullptr, &ground, guess);
+  const auto dense = matcher.match({}, floor(0.5f), nullptr, &ground, guess);
+  EXPECT_GT(dense.planar_correspondences, 12 * sparse.planar_correspondences);
+  for (const auto* r : {&sparse, &dense}) {
+    EXPECT_EQ(r->status, ScanMatchStatus::kDegenerate) << r->failure;
+    EXPECT_EQ(r->degenerate_directions, 3);  // x, y, yaw
+    EXPECT_NEAR(r->T_world_imu.translation().z(), 0.0, 2e-3);
+  }
+  EXPECT_NEAR(sparse.min_relative_eigenvalue, dense.min_relative_eigenvalue, 1e-3);
+}
+
+// Started ever farther from the truth (up to 4 m and 60 deg per axis), matches begin to settle
+// in wrong minima or run out of iterations; whatever they do, none reports ok while off.
+TEST(ScanMatcher, IsNeverOkWhenOff) {
+  Fixture f;
+  std::mt19937 rng(12);
+  ScanMatcher matcher;
+  int ok = 0, flagged = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const double scale = (trial + 1) / 12.0;  // near starts first, then farther ones
+    const Eigen::Isometry3d guess = perturb(f.T_true, rng, 4.0 * scale, 60.0 * scale * M_PI / 180);
+    const auto r = matcher.match(f.scan_edges, f.scan_planar, &f.edge_map, &f.planar_map, guess);
+    const bool on = translation_error(r.T_world_imu, f.T_true) < 0.05 &&
+                    rotation_error(r.T_world_imu, f.T_true) < 0.5 * M_PI / 180;
+    if (r.status == ScanMatchStatus::kOk) {
+      EXPECT_TRUE(on) << "trial " << trial << ": ok but "
+                      << translation_error(r.T_world_imu, f.T_true) << " m off, inliers " << r.inlier_fraction
+                      << " rms " << r.rms_residual_m << " it " << r.iterations << " conv " << r.converged
+                      << " corr " << r.planar_correspondences << "+" << r.edge_correspondences;
+      ++ok;
+    } else {
+      EXPECT_TRUE(r.status != ScanMatchStatus::kFailed || !r.failure.empty());
+      ++flagged;
+    }
+  }
+  EXPECT_GT(ok, 0);       // the near starts still work
+  EXPECT_GT(flagged, 0);  // and the far ones are caught
 }
 
 TEST(ScanMatcher, TooFewCorrespondencesIsNotOk) {
@@ -193,6 +250,8 @@ TEST(ScanMatcher, TooFewCorrespondencesIsNotOk) {
   const auto r = matcher.match({}, scan, nullptr, &empty, Eigen::Isometry3d::Identity());
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.status, ScanMatchStatus::kFailed);
+  EXPECT_NE(r.failure.find("too few correspondences"), std::string::npos) << r.failure;
   EXPECT_TRUE(r.T_world_imu.isApprox(Eigen::Isometry3d::Identity()));
 }
 

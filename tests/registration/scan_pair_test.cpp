@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "estimator/io/point_cloud_io.hpp"
+#include "tests/support/transform_file.hpp"
 #include "estimator/lidar/voxel_filter.hpp"
 #include "estimator/registration/scan_matcher.hpp"
 #include "tests/registration/grid_map.hpp"
@@ -27,20 +28,9 @@ common::PointVector load(const std::string& path, float leaf) {
   return out;
 }
 
-Eigen::Isometry3d load_transform(const std::string& path) {
-  std::ifstream in(path);
-  Eigen::Matrix4d M;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) in >> M(r, c);
-  if (!in) throw std::runtime_error(path + ": expected 16 numbers");
-  Eigen::Isometry3d T;
-  T.matrix() = M;
-  return T;
-}
-
 TEST(ScanPair, RecoversTheReferenceFromPerturbedStarts) {
   if (!std::ifstream(kDir + "/source.ply")) GTEST_SKIP() << "no real data at " << kDir;
-  const Eigen::Isometry3d T_ref = load_transform(kDir + "/T_target_source.txt");
+  const Eigen::Isometry3d T_ref = emvlio::testing::read_transform_file(kDir + "/T_target_source.txt");
   // Both clouds at a 0.3 m voxel (about LIO-SAM's map leaf): with a 0.1 m target the 5-NN
   // planes are tiny and noisy, and some starts settled 1.2 deg off in roll.
   testing::GridMap target(1.0f);
