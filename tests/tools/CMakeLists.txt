@@ -15,7 +15,7 @@ add_test(NAME cli.bad_config_names_key_and_line
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 set_tests_properties(cli.unknown_command_exits_2 cli.unknown_option_exits_2
   cli.bad_config_names_key_and_line PROPERTIES LABELS unit)
-foreach(cmd serve run sim eval render bench)
+foreach(cmd serve run sim eval render bench register)
   add_test(NAME cli.${cmd}_help COMMAND emvlio ${cmd} --help)
   set_tests_properties(cli.${cmd}_help PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "usage: emvlio ${cmd}")
 endforeach()
@@ -34,3 +34,9 @@ add_test(NAME cli.scenario_faults_by_role_on_a_named_rig
           --cameras left,front --out ${PROJECT_BINARY_DIR}/test_output/cli_roles)
 set_tests_properties(cli.scenario_faults_by_role_on_a_named_rig PROPERTIES LABELS render TIMEOUT 300
   PASS_REGULAR_EXPRESSION "results in")
+
+# emvlio register on the real scan pair, unrelated scans and a missing file (register_check.cmake).
+add_test(NAME cli.register_real_scans
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DREAL=${PROJECT_SOURCE_DIR}/../shared/data/real
+          -DOUT=${PROJECT_BINARY_DIR}/test_output -P ${CMAKE_CURRENT_SOURCE_DIR}/register_check.cmake)
+set_tests_properties(cli.register_real_scans PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
