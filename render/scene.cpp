@@ -29,6 +29,7 @@ void validate(const View& v) {
   require(std::isfinite(v.fov_y_rad) && v.fov_y_rad > 0.01 && v.fov_y_rad < 3.0, "fov_y_rad",
           "must be in (0.01, 3)");
   require(v.fit_fraction > 0.5 && v.fit_fraction <= 1.0, "fit_fraction", "must be in (0.5, 1]");
+  require(v.fit_margin >= 0.0 && v.fit_margin <= 10.0, "fit_margin", "must be in [0, 10]");
   require(std::isfinite(v.follow_back_m) && std::isfinite(v.follow_up_m), "follow_back_m",
           "must be finite");
 }

@@ -57,9 +57,13 @@ struct View {
   double elevation_rad = 0.61086524;  // above the horizon (35 deg)
   double distance_m = 0.0;            // 0: auto-fit the bounding sphere
   double fov_y_rad = 0.78539816;      // perspective views (45 deg)
-  // Fraction of the map points the auto-fit must contain (per axis, centred quantiles; the
-  // trajectories are always contained). 1: every point; e.g. 0.98 ignores far stray returns.
-  double fit_fraction = 1.0;
+  // Auto-fit framing robust to far returns (issue #16): the centred fit_fraction quantiles
+  // of the map points per axis (0.96: 2-98 %, as the height colours), widened by fit_margin x
+  // their size on each side but never beyond the points' full extent; trajectories are
+  // always contained. A compact map is framed whole, exactly as with fit_fraction 1; a real
+  // scan with a few returns 200 m out is framed on its bulk. fit_fraction 1: every point.
+  double fit_fraction = 0.96;
+  double fit_margin = 0.5;
   // follow: perspective from behind the current pose (or the trajectory's last point).
   double follow_back_m = 15.0;
   double follow_up_m = 8.0;

@@ -171,7 +171,7 @@ SnapshotResult SnapshotRenderer::Impl::render(const Scene& scene, const View& vi
   ctx.make_current();
   SnapshotResult result;
   auto t0 = Clock::now();
-  const Bounds bounds = fit_bounds(scene, view.fit_fraction);  // frames the view and the grid
+  const Bounds bounds = fit_bounds(scene, view.fit_fraction, view.fit_margin);  // frames the view and the grid
   const ViewCamera cam = make_view_camera(bounds, view, follow_pose(scene));
   const Eigen::Vector3d origin = bounds.valid ? bounds.center() : Eigen::Vector3d::Zero();
   HeightRange range;

@@ -147,7 +147,7 @@ Bounds scene_bounds(const Scene& scene) {
   return b;
 }
 
-Bounds fit_bounds(const Scene& scene, double fraction) {
+Bounds fit_bounds(const Scene& scene, double fraction, double margin) {
   if (fraction >= 1.0 || scene.points.empty()) return scene_bounds(scene);
   constexpr std::size_t kSample = 200000;  // quantiles from an even stride sample
   const std::size_t n = scene.points.size(), step = std::max<std::size_t>(1, n / kSample);
@@ -156,6 +156,9 @@ Bounds fit_bounds(const Scene& scene, double fraction) {
     if (scene.points[i].allFinite())
       for (int a = 0; a < 3; ++a) axis[a].push_back(scene.points[i][a]);
   if (axis[0].empty()) return scene_bounds(scene);
+  Bounds extent;  // of the finite map points, every one (not the sample)
+  for (const auto& p : scene.points)
+    if (p.allFinite()) extent.extend(p.cast<double>());
   Bounds b;
   Eigen::Vector3d lo, hi;
   for (int a = 0; a < 3; ++a) {
@@ -167,6 +170,9 @@ Bounds fit_bounds(const Scene& scene, double fraction) {
     lo[a] = v[static_cast<std::size_t>(rank(0.5 * (1.0 - fraction)))];
     std::nth_element(v.begin(), v.begin() + rank(0.5 * (1.0 + fraction)), v.end());
     hi[a] = v[static_cast<std::size_t>(rank(0.5 * (1.0 + fraction)))];
+    const double widen = margin * (hi[a] - lo[a]);
+    lo[a] = std::max(extent.min[a], lo[a] - widen);
+    hi[a] = std::min(extent.max[a], hi[a] + widen);
   }
   b.extend(lo);
   b.extend(hi);

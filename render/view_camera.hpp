@@ -21,8 +21,9 @@ struct Bounds {
 // Bounds of the map points, both trajectories and the current pose (finite values only).
 Bounds scene_bounds(const Scene& scene);
 // The bounds an auto-fitted view frames: scene_bounds() when fraction >= 1, else the centred
-// `fraction` quantiles of the map points per axis, extended by trajectories and pose.
-Bounds fit_bounds(const Scene& scene, double fraction);
+// `fraction` quantiles of the map points per axis, widened by `margin` x their size on each
+// side (clipped to the points' extent), extended by trajectories and pose.
+Bounds fit_bounds(const Scene& scene, double fraction, double margin = 0.0);
 
 struct ViewCamera {
   Eigen::Matrix4d view = Eigen::Matrix4d::Identity();        // eye from world (GL: -z ahead)

@@ -26,7 +26,7 @@ struct RenderCli {
   std::string background = "18,18,22", colormap, golden_dir;
   std::vector<std::string> sets;
   int width = 1280, height = 720, max_points = 0;
-  double fit_fraction = 1.0;
+  double fit_fraction = render::View{}.fit_fraction, fit_margin = render::View{}.fit_margin;
   double point_size = 2.0, azimuth_deg = -135.0, elevation_deg = 35.0, distance = 0.0;
   bool demo = false, update_golden = false, no_grid = false;
 };
@@ -88,6 +88,7 @@ render::View make_view(const RenderCli& c) {
   v.elevation_rad = c.elevation_deg * M_PI / 180.0;
   v.distance_m = c.distance;
   v.fit_fraction = c.fit_fraction;
+  v.fit_margin = c.fit_margin;
   v.background = parse_rgb(c.background);
   v.show_grid = !c.no_grid;
   return v;
@@ -150,7 +151,9 @@ int run_render(const Args& args) {
       .option("--elevation-deg", c.elevation_deg, "orbit: eye elevation above the horizon")
       .option("--distance", c.distance, "orbit: eye distance in m (0: fit the scene)")
       .option("--fit-fraction", c.fit_fraction,
-              "auto-fit to this centred fraction of the points per axis (0.5..1; 1: all)")
+              "auto-fit to this centred fraction of the points per axis (0.5..1; 1: all; default 0.96)")
+      .option("--fit-margin", c.fit_margin,
+              "widen that fit by this fraction of its size per side, within the points (default 0.5)")
       .option("--background", c.background, "background colour", "R,G,B")
       .flag("--no-grid", c.no_grid, "no ground grid and scale bar")
       .option("--colormap", c.colormap, "turbo | viridis (colour by height)", "NAME")

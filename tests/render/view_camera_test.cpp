@@ -139,5 +139,25 @@ TEST(ViewCamera, FitFractionIgnoresStrayPointsButKeepsTheTrajectory) {
   EXPECT_EQ(robust.min.y(), -20.0);
 }
 
+// The default framing (2-98 % widened by half its size per side, within the points): a
+// compact map is framed exactly whole, a scan with 1 % of its returns 200 m out on its bulk.
+TEST(ViewCamera, DefaultFramingIsRobustToFarReturnsAndExactOnCompactMaps) {
+  const View v;
+  Scene compact;
+  for (int i = 0; i < 1000; ++i) compact.points.emplace_back(i % 10, (i / 10) % 10, 0.1f * (i % 7));
+  const Bounds whole = scene_bounds(compact), fitted = fit_bounds(compact, v.fit_fraction, v.fit_margin);
+  EXPECT_EQ(fitted.min, whole.min);
+  EXPECT_EQ(fitted.max, whole.max);
+
+  Scene stray = compact;
+  for (int i = 0; i < 10; ++i) stray.points.emplace_back(200.f, -150.f + i, 40.f);
+  const Bounds robust = fit_bounds(stray, v.fit_fraction, v.fit_margin);
+  EXPECT_EQ(scene_bounds(stray).max.x(), 200.0);
+  EXPECT_LE(robust.max.x(), 9.0 * 1.5);   // the grid's 0..9 and half of it each side
+  EXPECT_GE(robust.min.y(), -9.0 * 0.5);
+  EXPECT_LE(robust.max.z(), 1.0);
+  EXPECT_GE(robust.max.x(), 9.0);  // and nothing of the bulk is cut
+}
+
 }  // namespace
 }  // namespace emvlio::render
