@@ -48,6 +48,18 @@ TEST_P(LioCi, AccurateWithoutDivergence) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, LioCi,
                          ::testing::Values("ci_quad", "ci_fast_turns", "ci_faults", "ci_corridor"));
 
+// Sparse LiDARs (issue #16): ci_quad with the VLP-16's and HDL-32E's vertical layouts holds
+// the same bound, and no match is failed on more than a few scans.
+class LioCiSparseLidar : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LioCiSparseLidar, AccurateWithoutDivergence) {
+  const LioScenarioRun r = run_lio_scenario("ci_quad", {}, {}, GetParam());
+  expect_good_run(r, std::string("ci_quad on ") + GetParam());
+  EXPECT_LE(r.run.counters.scans_match_failed, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rigs, LioCiSparseLidar, ::testing::Values("sim_vlp16", "sim_hdl32"));
+
 TEST(LioCiDeterminism, SameInputGivesIdenticalTrajectory) {
   // The first 5 s of ci_quad (rest, start walking, first turn) keep the test short.
   const LioScenarioRun a = run_lio_scenario("ci_quad", {}, {{"duration_s", "5"}});

@@ -18,15 +18,17 @@ struct LioScenarioRun {
   eval::EvaluationResult evaluation;
 };
 
-inline runner::RunConfig shipped_config(const std::vector<std::string>& sets = {}) {
+inline runner::RunConfig shipped_config(const std::vector<std::string>& sets = {},
+                                        const std::string& rig = "sim_default") {
   const std::string dir = std::string(EMVLIO_SOURCE_DIR) + "/config";
-  return runner::load_run_config(dir + "/estimator.yaml", dir + "/rigs/sim_default.yaml", sets);
+  return runner::load_run_config(dir + "/estimator.yaml", dir + "/rigs/" + rig + ".yaml", sets);
 }
 
 inline LioScenarioRun run_lio_scenario(const std::string& name,
                                        const std::vector<std::string>& sets = {},
-                                       const std::vector<io::ConfigOverride>& scenario_sets = {}) {
-  const runner::RunConfig cfg = shipped_config(sets);
+                                       const std::vector<io::ConfigOverride>& scenario_sets = {},
+                                       const std::string& rig = "sim_default") {
+  const runner::RunConfig cfg = shipped_config(sets, rig);
   auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(name, scenario_sets),
                                                      cfg.rig);
   sim::SimOptions options;
