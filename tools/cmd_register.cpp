@@ -38,13 +38,11 @@ Eigen::Isometry3d parse_init(const std::string& text) {
   }
   if (v.size() != 6) throw UsageError("--init needs 6 numbers x,y,z,roll,pitch,yaw, not " + std::to_string(v.size()));
   const double d = M_PI / 180.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() << v[0], v[1], v[2];
-  T.linear() = (Eigen::AngleAxisd(v[5] * d, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(v[4] * d, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(v[3] * d, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return T;
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(v[5] * d, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(v[4] * d, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(v[3] * d, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  return common::make_isometry(R, Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
 common::LidarScan load_scan(const std::string& path, const common::LidarParams& lidar) {

@@ -16,9 +16,9 @@ ScanRegistration register_scans(const common::LidarScan& target, const common::L
   // The target's IMU frame is the map's world frame.
   registration::KeyframeMap map(params.lio.map_structure, params.map, params.lio.keyframes);
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  map.prepare(identity);
+  map.prepare(identity);  // ikd_tree: centres the local-map cube before the insert
   map.add_if_keyframe(0, identity, target_features.edges, target_features.planar);
-  map.prepare(identity);
+  map.prepare(identity);  // kd_tree: builds the maps from the keyframe just stored
 
   const Eigen::Isometry3d& T_imu_lidar = rig.lidar.T_imu_lidar;
   registration::ScanMatcher matcher(params.lio.scan_match, params.lio.nns_skip);

@@ -16,6 +16,10 @@ using Clock = std::chrono::steady_clock;
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
+// A map that can answer k-NN queries: its points are searched and count for the verdict.
+bool searchable(const map::NearestNeighborMap* map, int k) {
+  return map && map->size() >= static_cast<std::size_t>(k);
+}
 }  // namespace
 
 const char* scan_match_status_name(ScanMatchStatus s) {
@@ -60,7 +64,7 @@ void ScanMatcher::search(const common::PointVector& edges, const common::PointVe
   plane_matches_.clear();
   const Eigen::Isometry3f Tf = T.cast<float>();
   const auto k = static_cast<std::size_t>(params_.neighbors);
-  if (edge_map && edge_map->size() >= k) {
+  if (searchable(edge_map, params_.neighbors)) {
     for (std::size_t i = 0; i < edges.size(); ++i) {
       const bool same = neighbours(edge_cache_, i, *edge_map, Tf * edges[i], result);
       if (neighbors_.size() < k) continue;
@@ -72,7 +76,7 @@ void ScanMatcher::search(const common::PointVector& edges, const common::PointVe
       edge_matches_.push_back({static_cast<std::uint32_t>(i), *line});
     }
   }
-  if (planar_map && planar_map->size() >= k) {
+  if (searchable(planar_map, params_.neighbors)) {
     for (std::size_t i = 0; i < planar.size(); ++i) {
       const bool same = neighbours(plane_cache_, i, *planar_map, Tf * planar[i], result);
       if (neighbors_.size() < k) continue;
@@ -216,9 +220,9 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
     result.hessian = n.H;
     result.rms_residual_m = std::sqrt(n.weighted_sq / std::max(1e-12, n.weight_sum));
   }
-  const bool edges_usable = edge_map && edge_map->size() >= static_cast<std::size_t>(params_.neighbors);
-  const bool planar_usable = planar_map && planar_map->size() >= static_cast<std::size_t>(params_.neighbors);
-  judge(n, last_step_ratio, (edges_usable ? edges.size() : 0) + (planar_usable ? planar.size() : 0), result);
+  const std::size_t points = (searchable(edge_map, params_.neighbors) ? edges.size() : 0) +
+                             (searchable(planar_map, params_.neighbors) ? planar.size() : 0);
+  judge(n, last_step_ratio, points, result);
   result.optimization_ms = ms_between(start, Clock::now());
   return result;
 }
