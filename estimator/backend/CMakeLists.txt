@@ -1,6 +1,6 @@
-# Ceres stays in fixed_lag_smoother.cpp and reprojection_factor.cpp (and the factor headers
-# they include).
+# Ceres stays in fixed_lag_smoother.cpp, marginalization.cpp, sliding_window_vio.cpp and
+# reprojection_factor.cpp (and the factor headers they include).
 emvlio_add_library(emvlio_backend
-  SOURCES fixed_lag_smoother.cpp reprojection_factor.cpp keyframe_policy.cpp
+  SOURCES fixed_lag_smoother.cpp marginalization.cpp sliding_window_vio.cpp vio_features.cpp reprojection_factor.cpp keyframe_policy.cpp
   PUBLIC emvlio_common emvlio_imu
   PRIVATE Ceres::ceres)

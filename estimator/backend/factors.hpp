@@ -116,25 +116,4 @@ struct ImuFactor {
   Matrix15d sqrt_info;
 };
 
-// The prior left by marginalization, linear in the tangent space at the linearization point:
-// r = S (x boxminus x_lin) + e, so that 0.5 |r|^2 = 0.5 d^T H d + b^T d + const.
-struct MarginalPriorFactor {
-  double pose_lin[7];
-  double sb_lin[9];
-  Matrix15d S;
-  Vector15d e;
-
-  template <class T>
-  bool operator()(const T* pose, const T* sb, T* residual) const {
-    Eigen::Matrix<T, 15, 1> d;
-    T pose_lin_t[7];
-    for (int i = 0; i < 7; ++i) pose_lin_t[i] = T(pose_lin[i]);
-    PoseManifoldFunctor().Minus(pose, pose_lin_t, d.data());
-    for (int i = 0; i < 9; ++i) d[6 + i] = sb[i] - T(sb_lin[i]);
-    Eigen::Map<Eigen::Matrix<T, 15, 1>> out(residual);
-    out = S.cast<T>() * d + e.cast<T>();
-    return true;
-  }
-};
-
 }  // namespace emvlio::backend

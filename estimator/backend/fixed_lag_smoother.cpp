@@ -9,6 +9,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "estimator/backend/factors.hpp"
+#include "estimator/backend/marginalization.hpp"
+#include "estimator/backend/window_state.hpp"
 
 namespace emvlio::backend {
 
@@ -39,33 +41,10 @@ ImuFactor::ImuFactor(const imu::Preintegration& pre, const Eigen::Vector3d& g)
 
 namespace {
 
-struct Node {
-  common::Timestamp stamp = 0;
-  double pose[7] = {0, 0, 0, 0, 0, 0, 1};
-  double sb[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+struct Node : StateBlocks {
   bool has_measurement = false;
   PoseMeasurement measurement;
 };
-
-void store(const common::NavState& s, Node& n) {
-  n.stamp = s.stamp;
-  Eigen::Map<Eigen::Vector3d>(n.pose) = s.p_world_imu;
-  Eigen::Map<Eigen::Quaterniond>(n.pose + 3) = s.q_world_imu.normalized();
-  Eigen::Map<Eigen::Vector3d>(n.sb) = s.v_world;
-  Eigen::Map<Eigen::Vector3d>(n.sb + 3) = s.bias.acc;
-  Eigen::Map<Eigen::Vector3d>(n.sb + 6) = s.bias.gyro;
-}
-
-common::NavState load(const Node& n) {
-  common::NavState s;
-  s.stamp = n.stamp;
-  s.p_world_imu = Eigen::Map<const Eigen::Vector3d>(n.pose);
-  s.q_world_imu = Eigen::Map<const Eigen::Quaterniond>(n.pose + 3).normalized();
-  s.v_world = Eigen::Map<const Eigen::Vector3d>(n.sb);
-  s.bias.acc = Eigen::Map<const Eigen::Vector3d>(n.sb + 3);
-  s.bias.gyro = Eigen::Map<const Eigen::Vector3d>(n.sb + 6);
-  return s;
-}
 
 Eigen::Matrix<double, 6, 6> pose_sqrt_info(double sigma_m, double sigma_rad) {
   Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();
@@ -82,7 +61,7 @@ struct FixedLagSmoother::Impl {
   Eigen::Vector3d g;
   std::deque<std::unique_ptr<Node>> nodes;
   std::deque<ImuFactor> edges;  // edges[k] links nodes[k] and nodes[k + 1]
-  MarginalPriorFactor prior{};  // on nodes[0]
+  LinearPrior prior;  // on nodes[0]
   common::NavState newest;
   PoseManifold manifold;
 
@@ -98,19 +77,17 @@ struct FixedLagSmoother::Impl {
   static ceres::CostFunction* imu_cost(const ImuFactor& f) {
     return new ceres::AutoDiffCostFunction<ImuFactor, 15, 7, 9, 7, 9>(new ImuFactor(f));
   }
-  static ceres::CostFunction* prior_cost(const MarginalPriorFactor& f) {
-    return new ceres::AutoDiffCostFunction<MarginalPriorFactor, 15, 7, 9>(
-        new MarginalPriorFactor(f));
-  }
   static ceres::Problem::Options problem_options() {
     ceres::Problem::Options o;
     o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     return o;
   }
 
-  void set_prior_from_sigmas(const Node& n) {
-    for (int i = 0; i < 7; ++i) prior.pose_lin[i] = n.pose[i];
-    for (int i = 0; i < 9; ++i) prior.sb_lin[i] = n.sb[i];
+  static std::vector<BlockSpec> blocks_of(Node& n) {
+    return {{n.pose, BlockKind::kPose, 7}, {n.sb, BlockKind::kVector, 9}};
+  }
+
+  void set_prior_from_sigmas(Node& n) {
     Vector15d inv_sigma;
     const auto& p = params;
     inv_sigma << Eigen::Vector3d::Constant(1 / p.init_pose_sigma_m),
@@ -118,8 +95,7 @@ struct FixedLagSmoother::Impl {
         Eigen::Vector3d::Constant(1 / p.init_velocity_sigma_mps),
         Eigen::Vector3d::Constant(1 / p.init_acc_bias_sigma),
         Eigen::Vector3d::Constant(1 / p.init_gyro_bias_sigma);
-    prior.S = inv_sigma.asDiagonal();
-    prior.e.setZero();
+    prior = diagonal_prior(blocks_of(n), inv_sigma);
   }
 
   SmootherResult solve();
@@ -134,7 +110,7 @@ SmootherResult FixedLagSmoother::Impl::solve() {
     problem.AddParameterBlock(n->sb, 9);
     if (n->has_measurement) problem.AddResidualBlock(pose_cost(*n), nullptr, n->pose);
   }
-  problem.AddResidualBlock(prior_cost(prior), nullptr, nodes[0]->pose, nodes[0]->sb);
+  problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, nodes[0]->pose, nodes[0]->sb);
   for (std::size_t k = 0; k < edges.size(); ++k) {
     Node& a = *nodes[k];
     Node& b = *nodes[k + 1];
@@ -162,56 +138,25 @@ SmootherResult FixedLagSmoother::Impl::solve() {
 }
 
 std::string FixedLagSmoother::Impl::divergence_reason(const common::NavState& s) const {
-  std::ostringstream why;
-  if (!s.p_world_imu.allFinite() || !s.v_world.allFinite() || !s.q_world_imu.coeffs().allFinite() ||
-      !s.bias.acc.allFinite() || !s.bias.gyro.allFinite())
-    why << "non-finite state";
-  else if (s.v_world.norm() > params.max_velocity_mps)
-    why << "velocity " << s.v_world.norm() << " m/s > " << params.max_velocity_mps;
-  else if (s.bias.acc.norm() > params.max_acc_bias)
-    why << "accelerometer bias " << s.bias.acc.norm() << " m/s^2 > " << params.max_acc_bias;
-  else if (s.bias.gyro.norm() > params.max_gyro_bias)
-    why << "gyro bias " << s.bias.gyro.norm() << " rad/s > " << params.max_gyro_bias;
-  return why.str();
+  return backend::divergence_reason(s, params.max_velocity_mps, params.max_acc_bias, params.max_gyro_bias);
 }
 
 // Schur complement of the oldest state out of the factors touching it (its prior, its pose
-// factor and the IMU factor to the next state), leaving a linear prior on the next state.
+// factor and the IMU factor to the next state), leaving a linear prior on the next state
+// (estimator/backend/marginalization.hpp, shared with the VIO).
 void FixedLagSmoother::Impl::marginalize_oldest() {
   Node& x0 = *nodes[0];
   Node& x1 = *nodes[1];
-  ceres::Problem problem(problem_options());
-  problem.AddParameterBlock(x0.pose, 7, &manifold);
-  problem.AddParameterBlock(x0.sb, 9);
-  problem.AddParameterBlock(x1.pose, 7, &manifold);
-  problem.AddParameterBlock(x1.sb, 9);
-  problem.AddResidualBlock(prior_cost(prior), nullptr, x0.pose, x0.sb);
-  if (x0.has_measurement) problem.AddResidualBlock(pose_cost(x0), nullptr, x0.pose);
-  problem.AddResidualBlock(imu_cost(edges[0]), nullptr, x0.pose, x0.sb, x1.pose, x1.sb);
-  ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = {x0.pose, x0.sb, x1.pose, x1.sb};  // tangent columns 0-14, 15-29
-  eo.apply_loss_function = true;
-  std::vector<double> residuals;
-  ceres::CRSMatrix crs;
-  problem.Evaluate(eo, nullptr, &residuals, nullptr, &crs);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int row = 0; row < crs.num_rows; ++row)
-    for (int k = crs.rows[row]; k < crs.rows[row + 1]; ++k) J(row, crs.cols[k]) = crs.values[k];
-  const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(residuals.data(), residuals.size());
-  const Eigen::MatrixXd H = J.transpose() * J;
-  const Eigen::VectorXd b = J.transpose() * r;
-  const Eigen::LDLT<Matrix15d> H00(H.topLeftCorner<15, 15>());
-  const Matrix15d Hm = H.bottomRightCorner<15, 15>() -
-                       H.bottomLeftCorner<15, 15>() * H00.solve(H.topRightCorner<15, 15>());
-  const Vector15d bm = b.tail<15>() - H.bottomLeftCorner<15, 15>() * H00.solve(b.head<15>());
-  // H = V L V^T; S = L^1/2 V^T, e = L^-1/2 V^T b, so that S^T S = H and S^T e = b.
-  const Eigen::SelfAdjointEigenSolver<Matrix15d> es(0.5 * (Hm + Hm.transpose()));
-  const Vector15d lambda = es.eigenvalues().cwiseMax(1e-8 * std::max(1.0, es.eigenvalues().maxCoeff()));
-  const Matrix15d Vt = es.eigenvectors().transpose();
-  prior.S = lambda.cwiseSqrt().asDiagonal() * Vt;
-  prior.e = lambda.cwiseSqrt().cwiseInverse().asDiagonal() * (Vt * bm);
-  for (int i = 0; i < 7; ++i) prior.pose_lin[i] = x1.pose[i];
-  for (int i = 0; i < 9; ++i) prior.sb_lin[i] = x1.sb[i];
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<MarginalizationTerm> terms;
+  auto add = [&](ceres::CostFunction* c, std::vector<double*> blocks) {
+    costs.emplace_back(c);
+    terms.push_back({c, nullptr, std::move(blocks)});
+  };
+  add(new LinearPriorCost(prior), {x0.pose, x0.sb});
+  if (x0.has_measurement) add(pose_cost(x0), {x0.pose});
+  add(imu_cost(edges[0]), {x0.pose, x0.sb, x1.pose, x1.sb});
+  prior = marginalize(terms, blocks_of(x0), blocks_of(x1));
   nodes.pop_front();
   edges.pop_front();
 }

@@ -1,0 +1,384 @@
+#include "estimator/backend/sliding_window_vio.hpp"
+
+#include <cmath>
+#include <deque>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+#include "estimator/backend/factors.hpp"
+#include "estimator/backend/marginalization.hpp"
+#include "estimator/backend/reprojection_factor.hpp"
+#include "estimator/backend/vio_features.hpp"
+#include "estimator/backend/window_state.hpp"
+
+namespace emvlio::backend {
+
+namespace {
+
+struct Node : StateBlocks {
+  std::int64_t serial = 0;
+  bool keyframe = false;
+  std::optional<ImuFactor> edge;  // from the previous state; none on the first
+
+  Eigen::Isometry3d T_world_imu() const {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Map<const Eigen::Quaterniond>(pose + 3).normalized().toRotationMatrix();
+    T.translation() = Eigen::Map<const Eigen::Vector3d>(pose);
+    return T;
+  }
+};
+
+ceres::CostFunction* imu_cost(const ImuFactor& f) {
+  return new ceres::AutoDiffCostFunction<ImuFactor, 15, 7, 9, 7, 9>(new ImuFactor(f));
+}
+
+}  // namespace
+
+struct SlidingWindowVio::Impl {
+  VioParams params;
+  common::ImuParams imu;
+  Eigen::Vector3d g;
+  std::vector<VioCamera> cameras;
+  std::deque<std::unique_ptr<Node>> nodes;
+  FeatureBook book;
+  LinearPrior prior;
+  common::NavState newest;
+  std::int64_t next_serial = 0;
+  PoseManifold manifold;
+
+  Node* node_by_serial(std::int64_t serial) const {
+    for (const auto& n : nodes)
+      if (n->serial == serial) return n.get();
+    return nullptr;
+  }
+  Node& last_keyframe() const {
+    for (auto it = nodes.rbegin(); it != nodes.rend(); ++it)
+      if ((*it)->keyframe) return **it;
+    return *nodes.front();
+  }
+  Eigen::Isometry3d T_world_cam(const Node& n, std::uint32_t camera) const {
+    return n.T_world_imu() * cameras[camera].T_imu_cam;
+  }
+  double scale(std::uint32_t camera) const { return cameras[camera].focal_px / params.pixel_sigma; }
+  bool usable(const FeatureTrack& t) const {
+    return t.estimated && static_cast<int>(t.observations.size()) >= params.min_observations;
+  }
+
+  Node& push_node(const common::NavState& state, bool keyframe);
+  void add_observations(const Node& node, const VioFrame& frame);
+  KeyframeDecision decide(const VioFrame& frame, const Node& now) const;
+  void initialize_depths();
+  std::unique_ptr<ReprojectionFactor> reprojection(const FeatureTrack& t, const TrackObservation& o) const;
+  void add_visual_terms(const FeatureTrack& t, ceres::Problem& problem, ceres::LossFunction* loss);
+  void solve(VioResult& result);
+  int remove_outliers();
+  std::string failure_reason(const Node& n, const common::NavState& predicted, int used) const;
+  void drop_newest();
+  void marginalize_oldest();
+  void reanchor_oldest_tracks(const Node& oldest);
+  std::vector<BlockSpec> node_blocks(const std::vector<double*>& touched) const;
+};
+
+Node& SlidingWindowVio::Impl::push_node(const common::NavState& state, bool keyframe) {
+  auto n = std::make_unique<Node>();
+  n->serial = next_serial++;
+  n->keyframe = keyframe;
+  store(state, *n);
+  nodes.push_back(std::move(n));
+  return *nodes.back();
+}
+
+void SlidingWindowVio::Impl::add_observations(const Node& node, const VioFrame& frame) {
+  for (const auto& o : frame.observations) {
+    if (o.camera >= cameras.size() || !o.bearing.allFinite() || o.bearing.norm() < 0.5) continue;
+    book.add(o.feature_id, o.camera, {node.serial, o.bearing.normalized(), o.depth_m > 0 ? o.depth_m : 0.0});
+  }
+}
+
+// VINS-Mono's keyframe rule over every camera at once (keyframe_policy.hpp), against the
+// newest keyframe, with the IMU's rotation since then taken out.
+KeyframeDecision SlidingWindowVio::Impl::decide(const VioFrame& frame, const Node& now) const {
+  const Node& kf = last_keyframe();
+  std::vector<CameraParallaxInput> in(cameras.size());
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    in[c].focal_px = cameras[c].focal_px;
+    const Eigen::Matrix3d R_ic = cameras[c].T_imu_cam.linear();
+    in[c].R_now_then = (now.T_world_imu().linear() * R_ic).transpose() * (kf.T_world_imu().linear() * R_ic);
+  }
+  for (const auto& o : frame.observations) {
+    const auto it = book.tracks().find(o.feature_id);
+    if (o.camera >= cameras.size() || it == book.tracks().end()) continue;
+    const TrackObservation* then = it->second.at(kf.serial);
+    if (!then) continue;
+    in[o.camera].bearings_then.push_back(then->bearing);
+    in[o.camera].bearings_now.push_back(o.bearing.normalized());
+  }
+  return decide_keyframe(in, common::to_seconds(now.stamp - kf.stamp), params.keyframe);
+}
+
+// A new track's inverse depth: from the LiDAR where the anchor has a depth, else triangulated
+// from the window's poses, else init_depth_m (to be refined by the solve, as VINS-Mono does).
+void SlidingWindowVio::Impl::initialize_depths() {
+  const double min_angle = params.min_triangulation_angle_deg * M_PI / 180.0;
+  for (auto& [id, t] : book.tracks()) {
+    if (t.estimated || static_cast<int>(t.observations.size()) < params.min_observations) continue;
+    const Node* anchor = node_by_serial(t.anchor().node);
+    if (t.anchor().depth_m > 0) {
+      t.inverse_depth = 1.0 / t.anchor().depth_m;
+    } else {
+      std::vector<Eigen::Vector3d> centres, dirs;
+      for (const auto& o : t.observations) {
+        const Eigen::Isometry3d T = T_world_cam(*node_by_serial(o.node), t.camera);
+        centres.push_back(T.translation());
+        dirs.push_back(T.linear() * o.bearing);
+      }
+      const auto X = triangulate_midpoint(centres, dirs, min_angle);
+      const auto lambda = X ? inverse_depth_of(*X, T_world_cam(*anchor, t.camera), t.anchor().bearing,
+                                               params.min_depth_m, params.max_depth_m)
+                            : std::nullopt;
+      t.inverse_depth = lambda ? *lambda : 1.0 / params.init_depth_m;
+    }
+    t.estimated = true;
+  }
+}
+
+std::unique_ptr<ReprojectionFactor> SlidingWindowVio::Impl::reprojection(const FeatureTrack& t,
+                                                                          const TrackObservation& o) const {
+  return std::make_unique<ReprojectionFactor>(t.anchor().bearing, o.bearing, cameras[t.camera].T_imu_cam,
+                                              scale(t.camera));
+}
+
+void SlidingWindowVio::Impl::add_visual_terms(const FeatureTrack& t, ceres::Problem& problem,
+                                              ceres::LossFunction* loss) {
+  auto& track = const_cast<FeatureTrack&>(t);
+  double* lambda = &track.inverse_depth;
+  Node* anchor = node_by_serial(t.anchor().node);
+  for (std::size_t k = 1; k < t.observations.size(); ++k) {
+    Node* j = node_by_serial(t.observations[k].node);
+    problem.AddResidualBlock(reprojection(t, t.observations[k]).release(), loss, anchor->pose, j->pose, lambda);
+  }
+  if (t.anchor().depth_m > 0)
+    problem.AddResidualBlock(
+        new InverseDepthPrior(t.anchor().depth_m, params.lidar_depth_relative_sigma * t.anchor().depth_m), nullptr,
+        lambda);
+}
+
+void SlidingWindowVio::Impl::solve(VioResult& result) {
+  ceres::Problem::Options po;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    Node& n = *nodes[k];
+    problem.AddParameterBlock(n.pose, 7, &manifold);
+    problem.AddParameterBlock(n.sb, 9);
+    if (k > 0) {
+      Node& prev = *nodes[k - 1];
+      problem.AddResidualBlock(imu_cost(*n.edge), nullptr, prev.pose, prev.sb, n.pose, n.sb);
+    }
+  }
+  std::vector<double*> prior_blocks;
+  for (const auto& b : prior.blocks) prior_blocks.push_back(b.block);
+  problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, prior_blocks);
+  ceres::LossFunction* loss = new ceres::HuberLoss(params.huber_sigmas);  // shared: Ceres deletes it once
+  result.features_used_per_camera.assign(cameras.size(), 0);
+  for (const auto& [id, t] : book.tracks()) {
+    if (!usable(t)) continue;
+    add_visual_terms(t, problem, loss);
+    ++result.features_used;
+    ++result.features_used_per_camera[t.camera];
+  }
+  if (result.features_used == 0) delete loss;
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_SCHUR;
+  options.max_num_iterations = params.max_iterations;
+  if (params.max_solver_time_s > 0) options.max_solver_time_in_seconds = params.max_solver_time_s;
+  options.num_threads = 1;  // deterministic
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size());
+}
+
+// Drops tracks that the solve put behind a camera, outside the depth bounds, or whose mean
+// reprojection error stays above outlier_px (VINS-Mono: 3 px).
+int SlidingWindowVio::Impl::remove_outliers() {
+  std::vector<std::uint64_t> bad;
+  for (const auto& [id, t] : book.tracks()) {
+    if (!usable(t)) continue;
+    const double depth = 1.0 / t.inverse_depth;
+    bool ok = t.inverse_depth > 0 && depth >= params.min_depth_m && depth <= params.max_depth_m;
+    double sum_px = 0.0;
+    const Node* anchor = node_by_serial(t.anchor().node);
+    for (std::size_t k = 1; ok && k < t.observations.size(); ++k) {
+      Eigen::Vector2d r;
+      ok = reprojection(t, t.observations[k])
+               ->evaluate(anchor->pose, node_by_serial(t.observations[k].node)->pose, t.inverse_depth, r, nullptr);
+      sum_px += r.norm() * params.pixel_sigma;
+    }
+    if (!ok || sum_px / static_cast<double>(t.observations.size() - 1) > params.outlier_px) bad.push_back(id);
+  }
+  for (std::uint64_t id : bad) book.erase(id);
+  return static_cast<int>(bad.size());
+}
+
+std::string SlidingWindowVio::Impl::failure_reason(const Node& n, const common::NavState& predicted,
+                                                   int used) const {
+  const common::NavState s = load(n);
+  const std::string diverged = divergence_reason(s, params.max_velocity_mps, params.max_acc_bias, params.max_gyro_bias);
+  std::ostringstream why;
+  if (!diverged.empty())
+    why << diverged;
+  else if ((s.p_world_imu - predicted.p_world_imu).norm() > params.max_correction_m)
+    why << "correction " << (s.p_world_imu - predicted.p_world_imu).norm() << " m > " << params.max_correction_m;
+  else if (static_cast<int>(nodes.size()) > params.window_size && used < params.min_features)
+    why << "features " << used << " < " << params.min_features;
+  return why.str();
+}
+
+// The newest state was not a keyframe: the next frame set takes its place. Its IMU interval is
+// re-integrated by the caller from the last keyframe, its visual measurements are dropped.
+void SlidingWindowVio::Impl::drop_newest() {
+  book.remove_node(nodes.back()->serial);
+  nodes.pop_back();
+}
+
+// Tracks anchored at the oldest state move their anchor to their next observation, keeping
+// their point (its inverse depth re-expressed there); tracks seen nowhere else go.
+void SlidingWindowVio::Impl::reanchor_oldest_tracks(const Node& oldest) {
+  for (auto& [id, t] : book.tracks()) {
+    if (t.anchor().node != oldest.serial || t.observations.size() < 2 || !t.estimated) continue;
+    const Eigen::Vector3d X = T_world_cam(oldest, t.camera) * (t.anchor().bearing / t.inverse_depth);
+    const TrackObservation& next = t.observations[1];
+    const auto lambda = inverse_depth_of(X, T_world_cam(*node_by_serial(next.node), t.camera), next.bearing,
+                                         params.min_depth_m, params.max_depth_m);
+    t.estimated = next.depth_m > 0 || lambda.has_value();  // else initialized again later
+    if (t.estimated) t.inverse_depth = next.depth_m > 0 ? 1.0 / next.depth_m : *lambda;
+  }
+  book.remove_node(oldest.serial);
+}
+
+// The blocks of the window states among `touched`, in window order.
+std::vector<BlockSpec> SlidingWindowVio::Impl::node_blocks(const std::vector<double*>& touched) const {
+  auto has = [&](const double* p) { return std::find(touched.begin(), touched.end(), p) != touched.end(); };
+  std::vector<BlockSpec> out;
+  for (const auto& n : nodes) {
+    if (has(n->pose)) out.push_back({n->pose, BlockKind::kPose, 7});
+    if (has(n->sb)) out.push_back({n->sb, BlockKind::kVector, 9});
+  }
+  return out;
+}
+
+// The Schur complement of the oldest keyframe's state and of the inverse depths anchored in it
+// out of every factor touching them (the prior, the IMU factor to the next state, those
+// features' reprojection factors and LiDAR depth priors), into the new linear prior.
+void SlidingWindowVio::Impl::marginalize_oldest() {
+  Node& x0 = *nodes[0];
+  Node& x1 = *nodes[1];
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  ceres::HuberLoss huber(params.huber_sigmas);
+  std::vector<MarginalizationTerm> terms;
+  std::vector<double*> touched;
+  auto add = [&](ceres::CostFunction* c, const ceres::LossFunction* loss, std::vector<double*> blocks) {
+    costs.emplace_back(c);
+    touched.insert(touched.end(), blocks.begin(), blocks.end());
+    terms.push_back({c, loss, std::move(blocks)});
+  };
+  std::vector<double*> prior_blocks;
+  for (const auto& b : prior.blocks) prior_blocks.push_back(b.block);
+  add(new LinearPriorCost(prior), nullptr, prior_blocks);
+  add(imu_cost(*x1.edge), nullptr, {x0.pose, x0.sb, x1.pose, x1.sb});
+  std::vector<BlockSpec> marginalized = {{x0.pose, BlockKind::kPose, 7}, {x0.sb, BlockKind::kVector, 9}};
+  for (auto& [id, t] : book.tracks()) {
+    if (!usable(t) || t.anchor().node != x0.serial) continue;
+    for (std::size_t k = 1; k < t.observations.size(); ++k)
+      add(reprojection(t, t.observations[k]).release(), &huber,
+          {x0.pose, node_by_serial(t.observations[k].node)->pose, &t.inverse_depth});
+    if (t.anchor().depth_m > 0)
+      add(new InverseDepthPrior(t.anchor().depth_m, params.lidar_depth_relative_sigma * t.anchor().depth_m), nullptr,
+          {&t.inverse_depth});
+    marginalized.push_back({&t.inverse_depth, BlockKind::kVector, 1});
+  }
+  std::vector<double*> kept_candidates;
+  for (double* p : touched)
+    if (p != x0.pose && p != x0.sb) kept_candidates.push_back(p);
+  prior = marginalize(terms, marginalized, node_blocks(kept_candidates));
+  reanchor_oldest_tracks(x0);
+  nodes.pop_front();
+  nodes.front()->edge.reset();
+}
+
+SlidingWindowVio::SlidingWindowVio(const VioParams& params, const common::ImuParams& imu,
+                                   std::vector<VioCamera> cameras)
+    : impl_(std::make_unique<Impl>()) {
+  for (const auto& c : cameras)
+    if (!(c.focal_px > 0.0)) throw std::invalid_argument("SlidingWindowVio: a camera's focal length must be > 0");
+  impl_->params = params;
+  impl_->imu = imu;
+  impl_->g = Eigen::Vector3d(0.0, 0.0, -imu.gravity_mps2);
+  impl_->cameras = std::move(cameras);
+}
+
+SlidingWindowVio::~SlidingWindowVio() = default;
+
+void SlidingWindowVio::initialize(const common::NavState& state, const VioFrame& frame) {
+  reset();
+  Impl& m = *impl_;
+  Node& n = m.push_node(state, true);
+  m.add_observations(n, frame);
+  Eigen::Matrix<double, 15, 1> inv_sigma;
+  const VioParams& p = m.params;
+  inv_sigma << Eigen::Vector3d::Constant(1 / p.init_pose_sigma_m), Eigen::Vector3d::Constant(1 / p.init_pose_sigma_rad),
+      Eigen::Vector3d::Constant(1 / p.init_velocity_sigma_mps), Eigen::Vector3d::Constant(1 / p.init_acc_bias_sigma),
+      Eigen::Vector3d::Constant(1 / p.init_gyro_bias_sigma);
+  m.prior = diagonal_prior({{n.pose, BlockKind::kPose, 7}, {n.sb, BlockKind::kVector, 9}}, inv_sigma);
+  m.newest = load(n);
+}
+
+bool SlidingWindowVio::initialized() const { return !impl_->nodes.empty(); }
+
+void SlidingWindowVio::reset() {
+  impl_->nodes.clear();
+  impl_->book.clear();
+  impl_->prior = LinearPrior{};
+}
+
+VioResult SlidingWindowVio::add_frame(const VioFrame& frame, const imu::Preintegration& pre) {
+  if (!initialized()) throw std::logic_error("SlidingWindowVio::add_frame before initialize");
+  Impl& m = *impl_;
+  if (!m.nodes.back()->keyframe) m.drop_newest();
+  const Node& kf = *m.nodes.back();
+  common::NavState predicted = pre.predict(load(kf), load(kf).bias, m.g);
+  predicted.stamp = frame.stamp;
+  Node& now = m.push_node(predicted, false);
+  now.edge.emplace(pre, m.g);
+  const KeyframeDecision decision = m.decide(frame, now);
+  now.keyframe = decision.keyframe;
+  m.add_observations(now, frame);
+  m.initialize_depths();
+  VioResult r;
+  r.keyframe = decision.keyframe;
+  r.keyframe_reason = decision.reason;
+  m.solve(r);
+  r.outliers_removed = m.remove_outliers();
+  m.newest = load(now);
+  r.state = m.newest;
+  r.reason = m.failure_reason(now, predicted, r.features_used);
+  r.failed = !r.reason.empty();
+  if (!r.failed && now.keyframe && static_cast<int>(m.nodes.size()) > m.params.window_size) {
+    m.marginalize_oldest();
+    r.marginalized = true;
+  }
+  return r;
+}
+
+common::Timestamp SlidingWindowVio::last_keyframe_stamp() const { return impl_->last_keyframe().stamp; }
+common::ImuBias SlidingWindowVio::last_keyframe_bias() const { return load(impl_->last_keyframe()).bias; }
+const common::NavState& SlidingWindowVio::newest() const { return impl_->newest; }
+int SlidingWindowVio::size() const { return static_cast<int>(impl_->nodes.size()); }
+int SlidingWindowVio::feature_count() const { return static_cast<int>(impl_->book.size()); }
+Eigen::Vector3d SlidingWindowVio::gravity() const { return impl_->g; }
+
+}  // namespace emvlio::backend

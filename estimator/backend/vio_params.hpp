@@ -1,0 +1,69 @@
+#pragma once
+// Tuning of the multi-camera sliding-window VIO (issue #14; VINS-Mono's estimator with every
+// camera's features in one window, each camera with its own extrinsic).
+#include "estimator/backend/keyframe_policy.hpp"
+#include "estimator/common/params.hpp"
+
+namespace emvlio::backend {
+
+struct VioParams {
+  bool enabled = true;          // with cameras; false keeps the frontend but no estimator
+  int window_size = 10;         // keyframes kept, plus the newest frame
+  int max_iterations = 8;       // Levenberg-Marquardt iterations per frame set
+  // Wall-clock budget of one solve [s]; 0 = none. A budget makes the result depend on the
+  // machine's speed, so byte-identical runs need 0 (the default).
+  double max_solver_time_s = 0.0;
+  double pixel_sigma = 1.5;     // reprojection noise [px] (VINS-Mono: 1.5 px at 460 px focal)
+  double huber_sigmas = 1.0;    // Huber loss width in pixel sigmas
+  double outlier_px = 3.0;      // a feature whose mean reprojection error exceeds this is dropped
+  int min_observations = 2;     // keyframes (window nodes) seeing a feature before it is used
+  double init_depth_m = 5.0;    // depth of a feature that cannot be triangulated yet
+  double min_depth_m = 0.1;
+  double max_depth_m = 200.0;
+  double min_triangulation_angle_deg = 0.5;  // below: the triangulated depth is not trusted
+  // LiDAR depth as a prior on the inverse depth: sigma = relative * depth.
+  double lidar_depth_relative_sigma = 0.05;
+  // Prior of the first state when the window starts from the LIO.
+  double init_pose_sigma_m = 0.01;
+  double init_pose_sigma_rad = 0.01;
+  double init_velocity_sigma_mps = 0.1;
+  double init_acc_bias_sigma = 0.1;
+  double init_gyro_bias_sigma = 0.01;
+  // Failure detection (deliver 4): beyond these the window is reset.
+  double max_velocity_mps = 30.0;
+  double max_acc_bias = 1.0;
+  double max_gyro_bias = 0.2;
+  double max_correction_m = 1.0;      // the solve moved the newest pose this far from the IMU prediction
+  int min_features = 10;              // features used in the solve, over all cameras, once the window is full
+  KeyframeParams keyframe;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("enabled", enabled);
+    v.field("window_size", window_size, common::Limits<int>{2, 50});
+    v.field("max_iterations", max_iterations, common::Limits<int>{1, 100});
+    v.field("max_solver_time_s", max_solver_time_s, common::Limits<double>{0.0, 10.0});
+    v.field("pixel_sigma", pixel_sigma, common::Limits<double>{0.01, 100.0});
+    v.field("huber_sigmas", huber_sigmas, common::Limits<double>{0.01, 100.0});
+    v.field("outlier_px", outlier_px, common::Limits<double>{0.1, 1000.0});
+    v.field("min_observations", min_observations, common::Limits<int>{2, 50});
+    v.field("init_depth_m", init_depth_m, common::Limits<double>{0.01, 1000.0});
+    v.field("min_depth_m", min_depth_m, common::Limits<double>{0.001, 100.0});
+    v.field("max_depth_m", max_depth_m, common::Limits<double>{0.1, 10000.0});
+    v.field("min_triangulation_angle_deg", min_triangulation_angle_deg, common::Limits<double>{0.0, 45.0});
+    v.field("lidar_depth_relative_sigma", lidar_depth_relative_sigma, common::Limits<double>{1e-4, 10.0});
+    v.field("init_pose_sigma_m", init_pose_sigma_m, common::Limits<double>{1e-9, 100.0});
+    v.field("init_pose_sigma_rad", init_pose_sigma_rad, common::Limits<double>{1e-9, 10.0});
+    v.field("init_velocity_sigma_mps", init_velocity_sigma_mps, common::Limits<double>{1e-6, 100.0});
+    v.field("init_acc_bias_sigma", init_acc_bias_sigma, common::Limits<double>{1e-6, 10.0});
+    v.field("init_gyro_bias_sigma", init_gyro_bias_sigma, common::Limits<double>{1e-6, 10.0});
+    v.field("max_velocity_mps", max_velocity_mps, common::Limits<double>{0.1, 1000.0});
+    v.field("max_acc_bias", max_acc_bias, common::Limits<double>{1e-3, 100.0});
+    v.field("max_gyro_bias", max_gyro_bias, common::Limits<double>{1e-4, 10.0});
+    v.field("max_correction_m", max_correction_m, common::Limits<double>{1e-3, 1000.0});
+    v.field("min_features", min_features, common::Limits<int>{0, 100000});
+    v.section("keyframe", keyframe);
+  }
+};
+
+}  // namespace emvlio::backend
