@@ -69,6 +69,10 @@ nlohmann::json counters_json(const odometry::OdometryCounters& c) {
           {"scans_after_failure", c.scans_after_failure},
           {"camera_images", c.camera_images},
           {"reinitializations", c.reinitializations},
+          {"vio_initializations", c.vio_initializations},
+          {"vio_resets", c.vio_resets},
+          {"scans_vio_guess", c.scans_vio_guess},
+          {"vio_guess_fraction", c.scans_processed ? static_cast<double>(c.scans_vio_guess) / c.scans_processed : 0.0},
           {"static_initialization", c.static_initialization}};
 }
 

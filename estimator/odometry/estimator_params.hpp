@@ -6,6 +6,7 @@
 #include "estimator/map/map_params.hpp"
 #include "estimator/registration/scan_match_params.hpp"
 #include "estimator/backend/smoother_params.hpp"
+#include "estimator/backend/vio_params.hpp"
 #include "estimator/imu/static_initializer.hpp"
 #include "estimator/odometry/odometry_params.hpp"
 #include "estimator/vision/frontend_params.hpp"
@@ -49,6 +50,7 @@ struct EstimatorParams {
   LioParams lio;
   map::MapParams map;  // voxel, ikd-Tree re-balancing, local-map cube (estimator/map)
   vision::VisionParams vision;  // the visual frontend (estimator/vision); runs with cameras only
+  backend::VioParams vio;       // the multi-camera sliding-window VIO (estimator/backend); with cameras only
 
   template <class V>
   void visit(V& v) {
@@ -56,6 +58,7 @@ struct EstimatorParams {
     v.section("lio", lio);
     v.section("map", map);
     v.section("vision", vision);
+    v.section("vio", vio);
   }
 };
 

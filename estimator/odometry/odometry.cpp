@@ -68,6 +68,11 @@ Odometry::Odometry(const EstimatorParams& params, const common::RigParams& rig,
       record_(record_params(params.lio.snapshot)),
       T_imu_lidar_(rig.lidar.T_imu_lidar) {
   if (!cameras_.empty()) visual_ = std::make_unique<VisualStage>(params.vision, cameras_);
+  if (visual_ && params.vio.enabled) {
+    vio_ = std::make_unique<VioStage>(params.vio, rig.imu, cameras_);
+    visual_->keep_completed(true);
+  }
+  vio_guess_provider_.odometry = this;
 }
 
 std::vector<ScanReport> Odometry::process(const common::ImuSample& imu) {
@@ -85,17 +90,55 @@ std::vector<ScanReport> Odometry::process(const common::LidarScan& scan) {
 std::vector<ScanReport> Odometry::process(const common::CameraImage& image) {
   ++record_.counters().camera_images;  // the visual frontend consumes images; the LIO does not
   if (visual_) record_frontend_times(visual_->add_image(image, [this](common::Timestamp t) { return pose_at(t); }));
+  run_vio();
   return {};
 }
 
 std::vector<ScanReport> Odometry::finish() {
   std::vector<ScanReport> done = drain(true);
   if (visual_) record_frontend_times(visual_->finish([this](common::Timestamp t) { return pose_at(t); }));
+  run_vio();
   return done;
 }
 
 void Odometry::record_frontend_times(const std::vector<double>& ms) {
   for (double t : ms) record_.add_stage_time("frontend", t);
+}
+
+// The frame sets the frontend completed go through the VIO, in time order (stage "vio").
+void Odometry::run_vio() {
+  if (!vio_) return;
+  for (const vision::FrameSetResult& set : visual_->take_completed()) {
+    const common::Timestamp t = visual_->imu_time(set);
+    const Stopwatch watch;
+    const bool solved = vio_->add(set, t, sync_.imu(), lio_state_at(t));
+    if (solved) record_.add_stage_time("vio", watch.ms());
+  }
+  OdometryCounters& c = record_.counters();
+  c.vio_initializations = vio_->counters().initializations;
+  c.vio_resets = vio_->counters().resets;
+}
+
+// The LIO's state at t for the VIO's (re-)initialization: only while the LIO tracks, and for
+// t not before its newest state (the IMU propagates forward only).
+std::optional<common::NavState> Odometry::lio_state_at(common::Timestamp t) const {
+  if (!initialized_ || (health_ != Health::kOk && health_ != Health::kDegraded) || t < state_.stamp)
+    return std::nullopt;
+  std::vector<imu::ImuInterval> intervals;
+  sync_.imu().intervals(state_.stamp, t, intervals);
+  common::NavState s = imu::propagate(state_, intervals, Eigen::Vector3d(0.0, 0.0, -gravity_mps2_));
+  s.stamp = t;
+  return s;
+}
+
+// The LIO's initial guess from the VIO: the LIO's previous pose moved by the VIO's increment
+// from the previous scan end to this one (LVI-SAM), when the VIO tracked over the whole span.
+std::optional<Eigen::Isometry3d> Odometry::vio_guess(common::Timestamp scan_end) const {
+  if (!vio_ || !vio_->tracking_since(state_.stamp)) return std::nullopt;
+  const auto then = vio_->pose_at(state_.stamp, sync_.imu());
+  const auto now = vio_->pose_at(scan_end, sync_.imu());
+  if (!then || !now) return std::nullopt;
+  return state_.T_world_imu() * then->inverse() * *now;
 }
 
 // The IMU pose at t: the newest estimate, propagated through the buffered IMU when t is later
@@ -144,8 +187,12 @@ bool Odometry::try_initialize(const common::LidarScan& scan) {
 ScanReport Odometry::process_scan(const TimedScan& scan) {
   const Stopwatch total;
   const ThreadCpuStopwatch total_cpu;
-  const LioScanResult r = lio_.process(scan.scan, scan.end, sync_.imu(), state_, guess_provider_);
-  sync_.drop_imu_before(scan.end - common::kNanosPerSecond);  // keep 1 s for re-initialization
+  InitialGuessProvider* provider = guess_provider_ ? guess_provider_ : vio_ ? &vio_guess_provider_ : nullptr;
+  const LioScanResult r = lio_.process(scan.scan, scan.end, sync_.imu(), state_, provider);
+  if (r.guess_from_provider && provider == &vio_guess_provider_) ++record_.counters().scans_vio_guess;
+  // Keep 1 s for re-initialization, and the VIO's span from its newest keyframe.
+  const double keep_s = 1.0 + (vio_ ? params_.vio.keyframe.max_interval_s : 0.0);
+  sync_.drop_imu_before(scan.end - common::from_seconds(keep_s));
   ScanReport report = report_of(r);
   if (r.match) count_verdict(r.match->status);
   if (r.first_scan) {

@@ -19,6 +19,7 @@
 #include "estimator/odometry/run_record.hpp"
 #include "estimator/odometry/scan_report.hpp"
 #include "estimator/odometry/visual_stage.hpp"
+#include "estimator/odometry/vio_stage.hpp"
 
 namespace emvlio::odometry {
 
@@ -80,6 +81,17 @@ class Odometry {
   void add_keyframe_to_map_sample(const Eigen::Isometry3d& T_world_imu);
   std::optional<Eigen::Isometry3d> pose_at(common::Timestamp t) const;
   void record_frontend_times(const std::vector<double>& ms);
+  void run_vio();
+  std::optional<common::NavState> lio_state_at(common::Timestamp t) const;
+  std::optional<Eigen::Isometry3d> vio_guess(common::Timestamp scan_end) const;
+
+  // The VIO as the LIO's initial-guess provider (when the host sets none).
+  struct VioGuess : InitialGuessProvider {
+    const Odometry* odometry = nullptr;
+    std::optional<Eigen::Isometry3d> initial_guess(common::Timestamp scan_end) override {
+      return odometry->vio_guess(scan_end);
+    }
+  };
 
   EstimatorParams params_;
   double gravity_mps2_;
@@ -91,6 +103,8 @@ class Odometry {
   InitialGuessProvider* guess_provider_ = nullptr;
   Eigen::Isometry3d T_imu_lidar_;
   std::unique_ptr<VisualStage> visual_;  // only when the run has cameras
+  std::unique_ptr<VioStage> vio_;        // only with cameras and vio.enabled
+  VioGuess vio_guess_provider_;
 
   bool initialized_ = false;
   Health health_ = Health::kInitializing;

@@ -68,6 +68,9 @@ struct OdometryCounters {
   std::int64_t scans_match_failed = 0;
   std::int64_t camera_images = 0;
   std::int64_t reinitializations = 0;
+  std::int64_t vio_initializations = 0;  // the VIO started from the LIO's state
+  std::int64_t vio_resets = 0;           // the VIO failed and was reset
+  std::int64_t scans_vio_guess = 0;      // scans whose matching started from the VIO's increment
   std::int64_t scans_after_failure = 0;  // received after the estimator gave up (not processed)
   bool static_initialization = false;  // false: initialized from a moving window
 };

@@ -24,6 +24,10 @@ std::vector<double> VisualStage::finish(const PoseAt& pose_at) {
   return {};
 }
 
+common::Timestamp VisualStage::imu_time(const vision::FrameSetResult& set) const {
+  return set.stamp + common::from_seconds(frontend_.cameras().front().time_offset_s);
+}
+
 void VisualStage::add_scan(const common::LidarScan& deskewed, const Eigen::Isometry3d& T_world_lidar) {
   if (!params_.depth.enabled) return;
   const Eigen::Isometry3f T = T_world_lidar.cast<float>();
@@ -46,6 +50,7 @@ std::vector<double> VisualStage::run(const vision::FrameSet& set, const PoseAt& 
     depth.T_world_imu = *pose;
   }
   last_ = frontend_.process(set, depth);
+  if (keep_completed_) completed_.push_back(last_);
   std::vector<double> times;
   for (std::size_t i = 0; i < last_.cameras.size(); ++i) {
     const vision::CameraObservations& obs = last_.cameras[i];

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -48,6 +49,12 @@ class VisualStage {
   std::vector<CameraHealth> health() const;
   // The newest frame set's observations (empty before the first).
   const vision::FrameSetResult& last() const { return last_; }
+  // Keep every processed set for take_completed() (only when a VIO consumes them).
+  void keep_completed(bool keep) { keep_completed_ = keep; }
+  // The frame sets processed since the last call, in time order (for the VIO).
+  std::vector<vision::FrameSetResult> take_completed() { return std::exchange(completed_, {}); }
+  // IMU time of a set: its stamp plus the first camera's clock offset (t_imu = t_cam + offset).
+  common::Timestamp imu_time(const vision::FrameSetResult& set) const;
 
  private:
   std::vector<double> run(const vision::FrameSet& set, const PoseAt& pose_at);
@@ -58,6 +65,8 @@ class VisualStage {
   vision::LidarPointWindow window_;
   std::vector<CameraRunStats> stats_;
   vision::FrameSetResult last_;
+  std::vector<vision::FrameSetResult> completed_;
+  bool keep_completed_ = false;
 };
 
 }  // namespace emvlio::odometry

@@ -15,3 +15,9 @@ emvlio_add_test(emvlio_visual_frontend_run_tests
   LIBS emvlio_runner emvlio_sim
   LABELS integration
   TIMEOUT 600)
+# The multi-camera VIO coupled with the LIO (renders three cameras: ~1 min).
+emvlio_add_test(emvlio_vio_run_tests
+  SOURCES vio_run_test.cpp
+  LIBS emvlio_runner emvlio_sim
+  LABELS integration
+  TIMEOUT 900)

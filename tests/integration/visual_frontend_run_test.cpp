@@ -1,5 +1,6 @@
 // The visual frontend inside a run (ci_quad, all three cameras): stats.json's figures are
-// there and plausible, the LIO's trajectory is the same as without cameras, and the LiDAR
+// there and plausible, the LIO's trajectory is the same as without cameras when the VIO is
+// off (the frontend alone feeds nothing back; tests/integration/vio_run_test.cpp has the VIO), and the LiDAR
 // depth of the features agrees with ray-casting the simulator's world from the true camera.
 #include <gtest/gtest.h>
 
@@ -36,7 +37,7 @@ class DepthOracle : public runner::RunObserver {
 };
 
 TEST(VisualFrontendRun, StatsTrajectoryAndDepthAgainstTheWorld) {
-  const runner::RunConfig cfg = shipped_config();
+  const runner::RunConfig cfg = shipped_config({"vio.enabled=false"});
   auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario("ci_quad"), cfg.rig);
   auto source = sim::make_sim_source(sim);  // all cameras
   DepthOracle oracle(*sim);

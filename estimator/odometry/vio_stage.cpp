@@ -1,0 +1,82 @@
+#include "estimator/odometry/vio_stage.hpp"
+
+#include "estimator/imu/propagation.hpp"
+
+namespace emvlio::odometry {
+
+namespace {
+
+std::vector<backend::VioCamera> vio_cameras(const std::vector<common::CameraParams>& cameras) {
+  std::vector<backend::VioCamera> out;
+  for (const auto& c : cameras) out.push_back({c.T_imu_cam, c.intrinsics[0]});
+  return out;
+}
+
+constexpr common::Timestamp kHistoryNs = 3 * common::kNanosPerSecond;
+
+}  // namespace
+
+VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& imu,
+                   const std::vector<common::CameraParams>& cameras)
+    : params_(params),
+      imu_(imu),
+      gravity_(0.0, 0.0, -imu.gravity_mps2),
+      vio_(params, imu, vio_cameras(cameras)) {}
+
+backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::Timestamp t) const {
+  backend::VioFrame f;
+  f.stamp = t;
+  for (const auto& cam : set.cameras)
+    for (const auto& feat : cam.features)
+      f.observations.push_back({feat.id, cam.camera_index, feat.bearing, feat.depth_m});
+  return f;
+}
+
+bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu,
+                   const std::optional<common::NavState>& lio_state) {
+  if (vio_.initialized() && t <= vio_.newest().stamp) return false;  // not after the newest: skip
+  const backend::VioFrame frame = frame_of(set, t);
+  if (!vio_.initialized()) {
+    if (!lio_state) return false;
+    vio_.initialize(*lio_state, frame);
+    ++counters_.initializations;
+    history_.clear();
+    solved_since_init_ = false;
+    return false;
+  }
+  imu::Preintegration pre(imu_, vio_.last_keyframe_bias());
+  std::vector<imu::ImuInterval> intervals;
+  imu.intervals(vio_.last_keyframe_stamp(), t, intervals);
+  for (const auto& in : intervals) pre.integrate(in.acc, in.gyro, in.dt);
+  const backend::VioResult r = vio_.add_frame(frame, pre);
+  ++counters_.frame_sets;
+  if (r.failed) {
+    ++counters_.resets;
+    counters_.last_failure = r.reason;
+    vio_.reset();
+    history_.clear();
+    solved_since_init_ = false;
+    return false;
+  }
+  solved_since_init_ = true;
+  history_.push_back(r.state);
+  while (!history_.empty() && history_.front().stamp < t - kHistoryNs) history_.pop_front();
+  return true;
+}
+
+std::optional<Eigen::Isometry3d> VioStage::pose_at(common::Timestamp t, const imu::ImuBuffer& imu) const {
+  const common::NavState* base = nullptr;
+  for (const auto& s : history_)
+    if (s.stamp <= t) base = &s;
+  if (!base) return std::nullopt;
+  if (base->stamp == t) return base->T_world_imu();
+  std::vector<imu::ImuInterval> intervals;
+  imu.intervals(base->stamp, t, intervals);
+  return imu::propagate(*base, intervals, gravity_).T_world_imu();
+}
+
+bool VioStage::tracking_since(common::Timestamp t) const {
+  return healthy() && !history_.empty() && history_.front().stamp <= t;
+}
+
+}  // namespace emvlio::odometry

@@ -1,0 +1,63 @@
+#pragma once
+// The multi-camera VIO inside the odometry (issue #14): each frame set of the visual frontend
+// becomes a VioFrame for backend::SlidingWindowVio, which starts from the LIO's state (LVI-SAM:
+// the LIO initializes the VIO) and restarts from it after a failure; between two scans the
+// VIO's pose increment is the LIO's initial guess (at an explicit barrier: the newest VIO state
+// at or before each scan end, propagated by the IMU). Deterministic: everything happens in
+// the order the measurements arrive.
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "estimator/backend/sliding_window_vio.hpp"
+#include "estimator/common/nav_state.hpp"
+#include "estimator/common/rig.hpp"
+#include "estimator/imu/imu_buffer.hpp"
+#include "estimator/vision/multi_camera_frontend.hpp"
+
+namespace emvlio::odometry {
+
+struct VioStageCounters {
+  std::int64_t frame_sets = 0;       // solved by the VIO
+  std::int64_t initializations = 0;  // from the LIO
+  std::int64_t resets = 0;           // failures (each followed by a re-initialization)
+  std::string last_failure;
+};
+
+class VioStage {
+ public:
+  VioStage(const backend::VioParams& params, const common::ImuParams& imu,
+           const std::vector<common::CameraParams>& cameras);
+
+  // One frame set at IMU time t. `lio_state` is the LIO's state at t when it is tracking (for
+  // initialization); the IMU buffer must cover the newest keyframe's stamp to t.
+  // Returns whether the VIO solved it (false: not initialized, just initialized, or failed).
+  bool add(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu,
+           const std::optional<common::NavState>& lio_state);
+
+  // The VIO's pose at t: its newest state at or before t, propagated through the IMU; none when
+  // it has none since its last (re-)initialization.
+  std::optional<Eigen::Isometry3d> pose_at(common::Timestamp t, const imu::ImuBuffer& imu) const;
+  // The first pose of the current track (since the last (re-)initialization) is at or before t.
+  bool tracking_since(common::Timestamp t) const;
+
+  bool healthy() const { return vio_.initialized() && solved_since_init_; }
+  const VioStageCounters& counters() const { return counters_; }
+  const backend::SlidingWindowVio& estimator() const { return vio_; }
+
+ private:
+  backend::VioFrame frame_of(const vision::FrameSetResult& set, common::Timestamp t) const;
+
+  backend::VioParams params_;
+  common::ImuParams imu_;
+  Eigen::Vector3d gravity_;
+  backend::SlidingWindowVio vio_;
+  std::deque<common::NavState> history_;  // solved states since the last (re-)initialization
+  bool solved_since_init_ = false;
+  VioStageCounters counters_;
+};
+
+}  // namespace emvlio::odometry

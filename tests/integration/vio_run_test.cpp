@@ -1,0 +1,55 @@
+// The multi-camera VIO coupled with the LIO on the short ci scenarios, all three cameras: the
+// VIO starts from the LIO and never resets, it gives the initial guess of almost every scan,
+// and the trajectory is not worse than LIO only (issue #14's "never worse than LIO only", with
+// a 10 % margin for the simulator's per-run noise being the same and the estimates not).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "lio_scenario.hpp"
+
+namespace emvlio::testing {
+namespace {
+
+struct VioRun {
+  runner::RunResult run;
+  eval::EvaluationResult evaluation;
+};
+
+VioRun run_with_cameras(const std::string& name) {
+  const runner::RunConfig cfg = shipped_config();
+  auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(name), cfg.rig);
+  auto source = sim::make_sim_source(sim);  // all cameras
+  VioRun out;
+  out.run = runner::run_estimator(*source, cfg.estimator, source->rig().cameras);
+  out.evaluation = eval::evaluate(sim->ground_truth(200.0), out.run.trajectory);
+  return out;
+}
+
+class VioCi : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(VioCi, StartsFromTheLioGuidesItAndIsNotWorse) {
+  const VioRun with = run_with_cameras(GetParam());
+  const LioScenarioRun without = run_lio_scenario(GetParam());
+  const auto& c = with.run.counters;
+  ASSERT_EQ(with.run.stages.count("vio"), 1u);
+  const auto& vio = with.run.stages.at("vio");
+  std::printf("%s: ATE %.4f m with 3 cameras, %.4f m LIO only; VIO %lld frame sets, median %.1f ms, p95 %.1f ms; "
+              "guess %lld of %lld scans; initializations %lld, resets %lld\n",
+              GetParam(), with.evaluation.ape.rmse, without.evaluation.ape.rmse, static_cast<long long>(vio.count),
+              vio.median_ms, vio.p95_ms, static_cast<long long>(c.scans_vio_guess),
+              static_cast<long long>(c.scans_processed), static_cast<long long>(c.vio_initializations),
+              static_cast<long long>(c.vio_resets));
+  EXPECT_EQ(c.vio_initializations, 1);
+  EXPECT_EQ(c.vio_resets, 0);
+  EXPECT_GT(vio.count, 150);  // 20 Hz over ~10 s, after the LIO started
+  EXPECT_GE(c.scans_vio_guess, c.scans_processed - 3);
+  EXPECT_EQ(c.reinitializations, 0);
+  EXPECT_NE(with.run.final_health, odometry::Health::kFailed);
+  EXPECT_LE(with.evaluation.ape.rmse, 1.10 * without.evaluation.ape.rmse + 0.002);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, VioCi, ::testing::Values("ci_quad", "ci_corridor"));
+
+}  // namespace
+}  // namespace emvlio::testing
