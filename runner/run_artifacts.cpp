@@ -147,6 +147,7 @@ RunArtifacts write_run_artifacts(const std::string& dir, const RunResult& r,
                                  const common::Trajectory& ground_truth) {
   io::write_tum(dir + "/trajectory.tum", r.trajectory);
   io::write_kitti(dir + "/trajectory.kitti", r.trajectory);
+  if (!r.vio_trajectory.empty()) io::write_tum(dir + "/vio_trajectory.tum", r.vio_trajectory);
   write_map_pcd(dir + "/map.pcd", r.map_points);
   io::write_file_atomically(dir + "/stats.json", stats_to_json(r));
   RunArtifacts out;

@@ -112,7 +112,9 @@ void Odometry::run_vio() {
     const common::Timestamp t = visual_->imu_time(set);
     const Stopwatch watch;
     const bool solved = vio_->add(set, t, sync_.imu(), lio_state_at(t));
-    if (solved) record_.add_stage_time("vio", watch.ms());
+    if (!solved) continue;
+    record_.add_stage_time("vio", watch.ms());
+    vio_poses_.push_back({t, vio_->estimator().newest().T_world_imu()});
   }
   OdometryCounters& c = record_.counters();
   c.vio_initializations = vio_->counters().initializations;

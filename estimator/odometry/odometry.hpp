@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimator/common/measurements.hpp"
@@ -46,6 +47,10 @@ class Odometry {
   std::vector<ScanReport> process(const common::CameraImage& image);
   // Processes scans still waiting for IMU (holding the newest reading); call at end of input.
   std::vector<ScanReport> finish();
+
+  // The VIO's poses (T_world_imu at each solved frame set) since the last call, in time order
+  // (empty without the VIO): the run layer writes them as vio_trajectory.tum.
+  std::vector<common::StampedPose> take_vio_poses() { return std::exchange(vio_poses_, {}); }
 
   void set_initial_guess_provider(InitialGuessProvider* provider) { guess_provider_ = provider; }
 
@@ -105,6 +110,7 @@ class Odometry {
   std::unique_ptr<VisualStage> visual_;  // only when the run has cameras
   std::unique_ptr<VioStage> vio_;        // only with cameras and vio.enabled
   VioGuess vio_guess_provider_;
+  std::vector<common::StampedPose> vio_poses_;
 
   bool initialized_ = false;
   Health health_ = Health::kInitializing;

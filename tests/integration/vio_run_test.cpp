@@ -1,7 +1,7 @@
 // The multi-camera VIO coupled with the LIO on the short ci scenarios, all three cameras: the
 // VIO starts from the LIO and never resets, it gives the initial guess of almost every scan,
 // and the trajectory is not worse than LIO only (issue #14's "never worse than LIO only", with
-// a 10 % margin for the simulator's per-run noise being the same and the estimates not).
+// a 10 % margin), and the VIO's own poses are accurate. ci_faults blinds and drops cameras.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -14,6 +14,7 @@ namespace {
 struct VioRun {
   runner::RunResult run;
   eval::EvaluationResult evaluation;
+  eval::EvaluationResult vio_evaluation;  // of the VIO's own poses (vio_trajectory.tum)
 };
 
 VioRun run_with_cameras(const std::string& name) {
@@ -23,6 +24,7 @@ VioRun run_with_cameras(const std::string& name) {
   VioRun out;
   out.run = runner::run_estimator(*source, cfg.estimator, source->rig().cameras);
   out.evaluation = eval::evaluate(sim->ground_truth(200.0), out.run.trajectory);
+  out.vio_evaluation = eval::evaluate(sim->ground_truth(200.0), out.run.vio_trajectory);
   return out;
 }
 
@@ -42,14 +44,19 @@ TEST_P(VioCi, StartsFromTheLioGuidesItAndIsNotWorse) {
               static_cast<long long>(c.vio_resets));
   EXPECT_EQ(c.vio_initializations, 1);
   EXPECT_EQ(c.vio_resets, 0);
-  EXPECT_GT(vio.count, 150);  // 20 Hz over ~10 s, after the LIO started
+  EXPECT_GE(vio.count, 2 * c.scans_processed - 10);  // cameras at 20 Hz, LiDAR at 10 Hz: every set solved
   EXPECT_GE(c.scans_vio_guess, c.scans_processed - 3);
   EXPECT_EQ(c.reinitializations, 0);
   EXPECT_NE(with.run.final_health, odometry::Health::kFailed);
   EXPECT_LE(with.evaluation.ape.rmse, 1.10 * without.evaluation.ape.rmse + 0.002);
+  // The VIO's own poses: one per solved frame set, accurate on their own (ci_quad 4 mm,
+  // ci_corridor 6.5 mm when written).
+  std::printf("  VIO poses: %zu, ATE %.4f m\n", with.run.vio_trajectory.size(), with.vio_evaluation.ape.rmse);
+  EXPECT_EQ(static_cast<std::int64_t>(with.run.vio_trajectory.size()), vio.count);
+  EXPECT_LE(with.vio_evaluation.ape.rmse, 0.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, VioCi, ::testing::Values("ci_quad", "ci_corridor"));
+INSTANTIATE_TEST_SUITE_P(Scenarios, VioCi, ::testing::Values("ci_quad", "ci_corridor", "ci_fast_turns", "ci_faults"));
 
 }  // namespace
 }  // namespace emvlio::testing
