@@ -69,11 +69,10 @@ struct FixedLagSmoother::Impl {
     PoseFactor f;
     f.p_meas = n.measurement.T_world_imu.translation();
     f.q_meas = Eigen::Quaterniond(n.measurement.T_world_imu.linear()).normalized();
-    f.sqrt_info = n.measurement.degenerate
-                      ? pose_sqrt_info(params.degenerate_pose_sigma_m, params.degenerate_pose_sigma_rad)
-                      : pose_sqrt_info(params.pose_sigma_m, params.pose_sigma_rad);
+    f.sqrt_info = measurement_sqrt_info(n.measurement, f.q_meas);
     return new ceres::AutoDiffCostFunction<PoseFactor, 6, 7>(new PoseFactor(f));
   }
+  Eigen::Matrix<double, 6, 6> measurement_sqrt_info(const PoseMeasurement& m, const Eigen::Quaterniond& q) const;
   static ceres::CostFunction* imu_cost(const ImuFactor& f) {
     return new ceres::AutoDiffCostFunction<ImuFactor, 15, 7, 9, 7, 9>(new ImuFactor(f));
   }
@@ -102,6 +101,28 @@ struct FixedLagSmoother::Impl {
   void marginalize_oldest();
   std::string divergence_reason(const common::NavState& s) const;
 };
+
+// The pose factor's weight. A degenerate scan guided by the VIO is tight where it constrains the
+// pose (P's range) and carries the VIO's value, at the guided sigmas, elsewhere: Lambda = P^T Lc P + (I - P)^T Ld (I - P) in the match's tangent
+// (rho, phi), then in the factor's residual (p - p_m in the world, rotation in the body):
+// r ~ (R_m rho, phi), so Lambda_r = M^T Lambda M with M = blockdiag(R_m^T, I).
+Eigen::Matrix<double, 6, 6> FixedLagSmoother::Impl::measurement_sqrt_info(const PoseMeasurement& m,
+                                                                         const Eigen::Quaterniond& q) const {
+  using M6 = Eigen::Matrix<double, 6, 6>;
+  const auto& p = params;
+  const M6 tight = pose_sqrt_info(p.pose_sigma_m, p.pose_sigma_rad);
+  const M6 loose = m.guided ? pose_sqrt_info(p.guided_pose_sigma_m, p.guided_pose_sigma_rad)
+                            : pose_sqrt_info(p.degenerate_pose_sigma_m, p.degenerate_pose_sigma_rad);
+  if (!m.degenerate) return tight;
+  if (!m.guided || m.constrained_projection.isIdentity(0.0)) return loose;  // LIO only: as before
+  const M6& P = m.constrained_projection;
+  const M6 I = M6::Identity();
+  const M6 info_xi = (tight * P).transpose() * (tight * P) + (loose * (I - P)).transpose() * (loose * (I - P));
+  M6 Mt = M6::Identity();
+  Mt.topLeftCorner<3, 3>() = q.toRotationMatrix().transpose();
+  const M6 info_r = Mt.transpose() * info_xi * Mt;
+  return Eigen::LLT<M6>(0.5 * (info_r + info_r.transpose())).matrixU();
+}
 
 SmootherResult FixedLagSmoother::Impl::solve() {
   ceres::Problem problem(problem_options());

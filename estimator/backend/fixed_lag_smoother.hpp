@@ -20,7 +20,14 @@ namespace emvlio::backend {
 struct PoseMeasurement {
   common::Timestamp stamp = 0;
   Eigen::Isometry3d T_world_imu = Eigen::Isometry3d::Identity();
-  bool degenerate = false;  // use the degenerate sigmas
+  bool degenerate = false;  // use the degenerate sigmas (in every direction, or see below)
+  // The scan's constrained directions (the matcher's projection P, tangent (rho, phi) of the
+  // right perturbation): when degenerate, the pose sigmas hold on P's range and the
+  // degenerate (or guided) sigmas on the rest. Identity: all directions alike.
+  Eigen::Matrix<double, 6, 6> constrained_projection = Eigen::Matrix<double, 6, 6>::Identity();
+  // The guess came from the VIO: the directions the scan does not constrain carry the VIO's
+  // value, weighted with the guided sigmas instead of the degenerate ones.
+  bool guided = false;
 };
 
 struct SmootherResult {

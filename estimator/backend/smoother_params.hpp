@@ -13,6 +13,10 @@ struct SmootherParams {
   double pose_sigma_rad = 0.005;
   double degenerate_pose_sigma_m = 1.0;
   double degenerate_pose_sigma_rad = 0.1;
+  // Directions of a degenerate scan that kept the VIO's guess (solution remapping), and the
+  // whole pose of an untrusted scan whose guess was the VIO's.
+  double guided_pose_sigma_m = 0.05;
+  double guided_pose_sigma_rad = 0.01;
   // Prior of the first state (after initialization or a reset).
   double init_pose_sigma_m = 1e-3;
   double init_pose_sigma_rad = 1e-3;
@@ -32,6 +36,8 @@ struct SmootherParams {
     v.field("pose_sigma_rad", pose_sigma_rad, common::Limits<double>{1e-6, 10.0});
     v.field("degenerate_pose_sigma_m", degenerate_pose_sigma_m, common::Limits<double>{1e-6, 100.0});
     v.field("degenerate_pose_sigma_rad", degenerate_pose_sigma_rad, common::Limits<double>{1e-6, 10.0});
+    v.field("guided_pose_sigma_m", guided_pose_sigma_m, common::Limits<double>{1e-6, 100.0});
+    v.field("guided_pose_sigma_rad", guided_pose_sigma_rad, common::Limits<double>{1e-6, 10.0});
     v.field("init_pose_sigma_m", init_pose_sigma_m, common::Limits<double>{1e-9, 100.0});
     v.field("init_pose_sigma_rad", init_pose_sigma_rad, common::Limits<double>{1e-9, 10.0});
     v.field("init_velocity_sigma_mps", init_velocity_sigma_mps, common::Limits<double>{1e-6, 100.0});

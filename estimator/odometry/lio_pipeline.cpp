@@ -72,7 +72,7 @@ void LioPipeline::match_and_smooth(LioScanResult& r, const imu::Preintegration& 
   r.times.keyframe_extraction_ms = map_.prepare(r.guess);  // kd_tree: maps from nearby keyframes
   const ThreadCpuStopwatch match_cpu;
   r.match = matcher_.match(  // scan-to-map, NNS condition
-      features_.edges, features_.planar, &map_.edge_map(), &map_.planar_map(), r.guess);
+      features_.edges, features_.planar, &map_.edge_map(), &map_.planar_map(), r.guess, r.guess_from_provider);
   r.times.optimization_cpu_ms = match_cpu.ms();
   r.verdict = judge(*r.match, r.guess);
   r.measured = r.verdict.trusted ? r.match->T_world_imu : r.guess;
@@ -82,6 +82,8 @@ void LioPipeline::match_and_smooth(LioScanResult& r, const imu::Preintegration& 
   m.stamp = r.stamp;
   m.T_world_imu = r.measured;
   m.degenerate = !r.verdict.trusted || r.match->degenerate;
+  m.guided = r.guess_from_provider;
+  if (r.verdict.trusted) m.constrained_projection = r.match->constrained_projection;
   r.smoother = smoother_.add(preintegration, m);
   r.times.smoother_ms = t.ms();
 

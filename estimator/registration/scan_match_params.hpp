@@ -38,6 +38,14 @@ struct ScanMatchParams {
   // or the size of the scene. Eigen-directions below this get no update; judged again at
   // every linearization.
   double degeneracy_relative_eigenvalue = 0.01;
+  // A VIO guess as a prior of a degenerate match (issue #14), in the same relative units: on
+  // every direction whose scaled eigenvalue is below guess_prior_below, information of
+  // guess_prior_relative times the best a scan can give, so the weakly held directions follow
+  // the VIO and the strong ones the LiDAR alone. Without a VIO guess (LIO only), or at 0, the
+  // degenerate directions are projected out instead; a scan that is not degenerate never gets
+  // the prior (estimator/registration/README.md has the measurements behind these values).
+  double guess_prior_relative = 1.0;
+  double guess_prior_below = 0.1;
   int min_correspondences = 50;  // fewer: the iteration stops, the match failed
   // The verdict (ScanMatchStatus): a match is failed when, at its last linearization, fewer
   // than min_inlier_fraction of the feature points lie within inlier_distance_m of their line
@@ -70,6 +78,8 @@ struct ScanMatchParams {
     v.degrees("convergence_rotation_deg", convergence_rotation_rad, common::Limits<double>{0.0, 10.0});
     v.field("convergence_translation_m", convergence_translation_m, common::Limits<double>{0.0, 1.0});
     v.field("degeneracy_relative_eigenvalue", degeneracy_relative_eigenvalue, common::Limits<double>{0.0, 1.0});
+    v.field("guess_prior_relative", guess_prior_relative, common::Limits<double>{0.0, 100.0});
+    v.field("guess_prior_below", guess_prior_below, common::Limits<double>{0.0, 1.0});
     v.field("min_correspondences", min_correspondences, common::Limits<int>{6, 1000000});
     v.field("inlier_distance_m", inlier_distance_m, common::Limits<double>{1e-6, 100.0});
     v.field("min_inlier_fraction", min_inlier_fraction, common::Limits<double>{0.0, 1.0});

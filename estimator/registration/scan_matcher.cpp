@@ -150,6 +150,28 @@ common::Matrix6d ScanMatcher::degeneracy_projection(const Normal& n, ScanMatchRe
   return s.asDiagonal() * Ps * s.cwiseInverse().asDiagonal();
 }
 
+// The guess as a prior on the weak directions: 1/2 e^T L e with e = log(guess^-1 T) (the right
+// perturbation's tangent, de/dxi ~ I near the guess). In the scaled coordinates of
+// degeneracy_projection (Hs = S H S), L_s = w sum v_j v_j^T over the eigenvectors with
+// lambda_j < guess_prior_below: the weight of the best information a scan gives, times w, on
+// exactly the directions the scan holds weakly; in xi, L = S^-1 L_s S^-1.
+void ScanMatcher::add_guess_prior(const Normal& n, const Eigen::Isometry3d& guess, const Eigen::Isometry3d& T,
+                                  common::Matrix6d& A, common::Vector6d& g) const {
+  const double W = std::max(n.weight_sum, 1e-12);
+  const double lever_sq = std::max(n.weighted_lever_sq / W, 1e-12);
+  common::Vector6d s;
+  s << Eigen::Vector3d::Constant(1.0 / std::sqrt(W)), Eigen::Vector3d::Constant(1.0 / std::sqrt(W * lever_sq));
+  const Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig(s.asDiagonal() * n.H * s.asDiagonal());
+  common::Matrix6d Ls = common::Matrix6d::Zero();
+  for (int j = 0; j < 6; ++j)
+    if (eig.eigenvalues()(j) < params_.guess_prior_below)
+      Ls += eig.eigenvectors().col(j) * eig.eigenvectors().col(j).transpose();
+  const common::Matrix6d L =
+      params_.guess_prior_relative * (s.cwiseInverse().asDiagonal() * Ls * s.cwiseInverse().asDiagonal());
+  A += L;
+  g += L * common::se3_log(guess.inverse() * T);
+}
+
 // The verdict from the last linearization; `last_step_ratio` is the last step over the
 // convergence thresholds (the larger of rotation and translation).
 void ScanMatcher::judge(const Normal& n, double last_step_ratio, std::size_t points,
@@ -175,7 +197,7 @@ void ScanMatcher::judge(const Normal& n, double last_step_ratio, std::size_t poi
 ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const common::PointVector& planar,
                                    const map::NearestNeighborMap* edge_map,
                                    const map::NearestNeighborMap* planar_map,
-                                   const Eigen::Isometry3d& initial_guess) {
+                                   const Eigen::Isometry3d& initial_guess, bool guess_is_prior) {
   const auto start = Clock::now();
   ScanMatchResult result;
   Eigen::Isometry3d T = initial_guess;
@@ -193,9 +215,16 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
     }
     result.ok = true;
     const common::Matrix6d P = degeneracy_projection(n, result);
+    result.constrained_projection = P;
     common::Matrix6d A = n.H;
     A.diagonal() += params_.lm_lambda * n.H.diagonal() + common::Vector6d::Constant(1e-9);
-    const common::Vector6d xi = P * A.ldlt().solve(-n.g);
+    // The VIO takes over where the scan is degenerate: then the guess is a prior on every
+    // direction (the LiDAR still leads where it is strong); a well-constrained scan is the
+    // LiDAR's alone, as without the VIO.
+    const bool prior = guess_is_prior && result.degenerate && params_.guess_prior_relative > 0.0;
+    common::Vector6d g = n.g;
+    if (prior) add_guess_prior(n, initial_guess, T, A, g);
+    const common::Vector6d xi = prior ? common::Vector6d(A.ldlt().solve(-g)) : common::Vector6d(P * A.ldlt().solve(-g));
     T = T * common::se3_exp(xi);
     T.linear() = common::orthonormalize(T.linear());
     const double d_rho = xi.head<3>().norm(), d_phi = xi.tail<3>().norm();

@@ -57,6 +57,9 @@ struct ScanMatchResult {
   // Gauss-Newton information J^T W J at the last linearization, in the tangent of the right
   // perturbation T exp(xi), xi = (rho, phi): which directions the scan constrains.
   common::Matrix6d hessian = common::Matrix6d::Zero();
+  // The projection of the last step onto the directions the scan constrains (identity when
+  // none is degenerate): the others kept the guess's value (solution remapping).
+  common::Matrix6d constrained_projection = common::Matrix6d::Identity();
   double nns_ms = 0.0;           // neighbour search and fits
   double optimization_ms = 0.0;  // the whole match, NNS included
 };
@@ -68,10 +71,13 @@ class ScanMatcher {
 
   // Aligns IMU-frame edge and planar points to the maps (either map may be null or empty,
   // either point set may be empty), starting at `initial_guess` (IMU propagation or VIO).
+  // guess_is_prior: the guess (a VIO pose) is also a prior of relative weight
+  // params().guess_prior_relative whenever the scan is degenerate, instead of projecting the
+  // degenerate directions out; the verdict is still the scan's own.
   ScanMatchResult match(const common::PointVector& edges, const common::PointVector& planar,
                         const map::NearestNeighborMap* edge_map,
                         const map::NearestNeighborMap* planar_map,
-                        const Eigen::Isometry3d& initial_guess);
+                        const Eigen::Isometry3d& initial_guess, bool guess_is_prior = false);
 
   const ScanMatchParams& params() const { return params_; }
 
@@ -94,6 +100,8 @@ class ScanMatcher {
     std::size_t inliers = 0;  // |r| <= inlier_distance_m
   };
 
+  void add_guess_prior(const Normal& n, const Eigen::Isometry3d& guess, const Eigen::Isometry3d& T,
+                       common::Matrix6d& A, common::Vector6d& g) const;
   void start_caches(std::size_t edges, std::size_t planar);
   bool neighbours(NeighborCache& cache, std::size_t i, const map::NearestNeighborMap& map,
                   const common::Point& q, ScanMatchResult& result);

@@ -191,6 +191,56 @@ TEST(ScanMatcher, FlatGroundIsDegenerateAndKeepsTheGuessInFreeDirections) {
   EXPECT_LT(r.hessian(0, 0), 1e-6 * r.hessian(2, 2));
 }
 
+// The x = x0 wall over y in [-8, 8], z in [0, 3], sampled every `step` metres.
+common::PointVector wall_at(float x0, float step) {
+  common::PointVector pts;
+  for (float y = -8; y <= 8; y += step)
+    for (float z = 0; z <= 3; z += step) pts.emplace_back(x0, y, z);
+  return pts;
+}
+
+// The VIO's guess as a prior (issue #14), on the corridor's mechanism: a floor and one far wall
+// that the map holds 0.5 m off (as a map built at lagging poses does). The wall constrains x
+// weakly but above the degeneracy threshold, y and yaw not at all, so the scan is degenerate.
+// Projection alone follows the wall's wrong x; the prior keeps x near the guess, while z (the
+// floor, strong) still follows the LiDAR.
+TEST(ScanMatcher, AVioGuessIsAPriorWhereTheScanIsDegenerate) {
+  testing::GridMap map(1.0f);
+  map.insert(floor_grid(-10.f, 10.f, 0.1f));
+  map.insert(wall_at(30.5f, 0.1f));
+  std::mt19937 rng(3);
+  common::PointVector world = floor_grid(-8.f, 8.f, 0.5f);
+  for (const auto& p : wall_at(30.f, 1.0f)) world.push_back(p);
+  const auto scan = body_points(world, Eigen::Isometry3d::Identity(), rng, 0.0);
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
+  guess.translation() = Eigen::Vector3d(0.0, 0.0, 0.15);
+  ScanMatcher matcher;
+  const auto projected = matcher.match({}, scan, nullptr, &map, guess);
+  const auto with_prior = matcher.match({}, scan, nullptr, &map, guess, true);
+  ASSERT_TRUE(projected.degenerate);
+  ASSERT_TRUE(with_prior.degenerate);
+  EXPECT_GT(projected.constrained_projection(0, 0), 0.99);  // x counted as constrained
+  EXPECT_GT(projected.T_world_imu.translation().x(), 0.4);  // pulled by the wrong wall
+  EXPECT_LT(std::abs(with_prior.T_world_imu.translation().x()), 0.15);
+  EXPECT_NEAR(with_prior.T_world_imu.translation().z(), 0.0, 1e-3);  // the floor's, not the guess's
+  EXPECT_NEAR(with_prior.T_world_imu.translation().y(), 0.0, 1e-3);
+}
+
+// A scan that is not degenerate never takes the prior: the same bits as without it.
+TEST(ScanMatcher, AWellConstrainedScanIgnoresTheGuessPrior) {
+  testing::GridMap planar(1.0f);
+  planar.insert(room(0.1f));
+  std::mt19937 rng(5);
+  const auto scan = body_points(room(0.4f), Eigen::Isometry3d::Identity(), rng, 0.005);
+  const Eigen::Isometry3d guess = perturb(Eigen::Isometry3d::Identity(), rng, 0.2, 0.05);
+  ScanMatcher matcher;
+  const auto a = matcher.match({}, scan, nullptr, &planar, guess);
+  const auto b = matcher.match({}, scan, nullptr, &planar, guess, true);
+  ASSERT_FALSE(a.degenerate);
+  EXPECT_TRUE(a.T_world_imu.matrix() == b.T_world_imu.matrix());
+  EXPECT_LT(translation_error(a.T_world_imu, Eigen::Isometry3d::Identity()), 0.01);
+}
+
 // The relative degeneracy test does not depend on how many correspondences there are: the
 // same floor sampled 16x more densely gives the same scaled eigenvalues (an absolute
 // threshold on J^T J would flip between them), and it is judged at every linearization.
