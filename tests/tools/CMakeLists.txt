@@ -40,3 +40,9 @@ add_test(NAME cli.register_real_scans
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DREAL=${PROJECT_SOURCE_DIR}/../shared/data/real
           -DOUT=${PROJECT_BINARY_DIR}/test_output -P ${CMAKE_CURRENT_SOURCE_DIR}/register_check.cmake)
 set_tests_properties(cli.register_real_scans PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# emvlio bench lvio (the paper's Table II) on a few seconds of ci_quad (bench_lvio_check.cmake).
+add_test(NAME cli.bench_lvio_table
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DOUT=${PROJECT_BINARY_DIR}/test_output
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_lvio_check.cmake)
+set_tests_properties(cli.bench_lvio_table PROPERTIES LABELS integration TIMEOUT 600)

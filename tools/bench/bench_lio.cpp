@@ -12,13 +12,9 @@
 #include <vector>
 
 #include "estimator/eval/evaluation.hpp"
-#include "runner/run_config.hpp"
 #include "runner/run_loop.hpp"
-#include "sim/scenario.hpp"
-#include "sim/simulation.hpp"
-#include "tools/args.hpp"
+#include "tools/bench/bench_scenario.hpp"
 #include "tools/bench/bench_suites.hpp"
-#include "tools/commands.hpp"
 
 namespace emvlio::tools {
 namespace {
@@ -127,24 +123,14 @@ void print_table(const std::string& scenario, const std::vector<MethodResult>& r
 }  // namespace
 
 int run_bench_lio(const Args& args) {
-  std::string scenario = "quad_hard", methods = "ABCD";
-  std::string config = default_config_dir() + "/estimator.yaml";
-  std::string rig = default_config_dir() + "/rigs/sim_default.yaml";
-  double duration_s = 0.0;
-  std::vector<std::string> sets;
+  BenchScenarioOptions opts;
+  std::string methods = "ABCD";
   ArgParser p("bench lio", "The paper's LIO ablation (methods A-D, Table III) on a scenario.");
-  p.option("--scenario", scenario, "simulator scenario name or YAML", "NAME")
-      .option("--methods", methods, "which of A B C D to run (e.g. AD)", "LETTERS")
-      .option("--duration", duration_s, "simulate only the first S seconds (0: all)")
-      .option("--config", config, "estimator tuning YAML", "FILE")
-      .option("--rig", rig, "sensor rig YAML or a shipped rig's name (ncd_multi)", "FILE")
-      .repeated("--set", sets, "override a config key (rig keys as rig.a.b=v)", "KEY=VALUE");
+  opts.add_to(p);
+  p.option("--methods", methods, "which of A B C D to run (e.g. AD)", "LETTERS");
   if (!p.parse(args)) return 0;
-  const runner::RunConfig cfg = runner::load_run_config(config, rig_path(rig), sets);
-  std::vector<io::ConfigOverride> scenario_sets;
-  if (duration_s > 0) scenario_sets.push_back({"duration_s", std::to_string(duration_s)});
-  auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(scenario, scenario_sets),
-                                                     cfg.rig);
+  const runner::RunConfig cfg = opts.run_config();
+  const auto sim = opts.simulation(cfg);
   std::vector<MethodResult> rows;
   for (const Method& m : kMethods) {
     if (methods.find(m.name) == std::string::npos) continue;

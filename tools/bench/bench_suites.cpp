@@ -35,6 +35,8 @@ int run_bench_lio(const Args& args);  // tools/bench/bench_lio.cpp
 
 int run_bench_soak(const Args& args);  // tools/bench/bench_soak.cpp
 
+int run_bench_lvio(const Args& args);  // tools/bench/bench_lvio.cpp
+
 int run_bench_frontend(const Args& args);  // tools/bench/bench_frontend.cpp
 
 const std::vector<BenchSuite>& bench_suites() {
@@ -44,6 +46,8 @@ const std::vector<BenchSuite>& bench_suites() {
        run_bench_lidar},
       {"lio", "the paper's LIO ablation A-D (Table III) on a scenario, with ATE and real-time factor",
        run_bench_lio},
+      {"lvio", "the paper's Table II: LIO only, each camera, every pair, all cameras (RPE over 1 m, ATE, VIO resets)",
+       run_bench_lvio},
       {"soak", "an hour of a looping walk: snapshot build time and RSS at checkpoints",
        run_bench_soak},
       {"server", "loopback load: 200 status/s + 5 snapshots/s during a job (p99, real-time factor)",
