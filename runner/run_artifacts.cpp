@@ -117,6 +117,7 @@ std::string stats_to_json(const RunResult& r) {
   j["cpu_real_time_factor"] = r.cpu_real_time_factor;
   j["counters"] = counters_json(r.counters);
   j["cameras"] = cameras_json(r.cameras);
+  j["vio_resets_by_reason"] = r.vio_resets_by_reason;
   j["source"] = {{"imu_samples", r.source.imu_samples},
                  {"lidar_scans", r.source.lidar_scans},
                  {"camera_images", r.source.camera_images},

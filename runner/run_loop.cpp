@@ -119,6 +119,7 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   out.stages = odo.stage_stats().summaries();
   out.counters = odo.counters();
   out.cameras = odo.camera_stats();
+  out.vio_resets_by_reason = odo.vio_resets_by_reason();
   out.source = source.stats();
   out.final_health = odo.health();
   out.failure = odo.failure();

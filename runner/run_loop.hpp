@@ -81,6 +81,7 @@ class RunObserver {
 
 struct RunResult {
   common::Trajectory trajectory;  // IMU frame at every scan end
+  std::map<std::string, std::int64_t> vio_resets_by_reason;  // why the VIO reset, counted
   common::Trajectory vio_trajectory;  // the VIO's IMU pose at every solved frame set (with cameras)
   PerScanStats per_scan;
   std::map<std::string, odometry::StageTiming> stages;

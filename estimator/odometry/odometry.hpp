@@ -4,6 +4,7 @@
 // end, runs through the LioPipeline (the paper's LIO), and the HealthMonitor decides what
 // its outcome means; the RunRecord keeps what snapshots show, bounded in memory.
 // Synchronous and deterministic: no threads, no I/O, nothing calls back into the host.
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -51,6 +52,10 @@ class Odometry {
   // The VIO's poses (T_world_imu at each solved frame set) since the last call, in time order
   // (empty without the VIO): the run layer writes them as vio_trajectory.tum.
   std::vector<common::StampedPose> take_vio_poses() { return std::exchange(vio_poses_, {}); }
+  // The VIO's resets by reason (empty without the VIO).
+  std::map<std::string, std::int64_t> vio_resets_by_reason() const {
+    return vio_ ? vio_->counters().resets_by_reason : std::map<std::string, std::int64_t>{};
+  }
 
   void set_initial_guess_provider(InitialGuessProvider* provider) { guess_provider_ = provider; }
 

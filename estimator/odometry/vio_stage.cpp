@@ -53,6 +53,7 @@ bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const
   if (r.failed) {
     ++counters_.resets;
     counters_.last_failure = r.reason;
+    ++counters_.resets_by_reason[r.reason.substr(0, r.reason.find(' '))];
     vio_.reset();
     history_.clear();
     solved_since_init_ = false;

@@ -6,6 +6,7 @@
 // at or before each scan end, propagated by the IMU). Deterministic: everything happens in
 // the order the measurements arrive.
 #include <deque>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ struct VioStageCounters {
   std::int64_t initializations = 0;  // from the LIO
   std::int64_t resets = 0;           // failures (each followed by a re-initialization)
   std::string last_failure;
+  // Resets by the reason's first word ("features", "correction", "velocity", ...).
+  std::map<std::string, std::int64_t> resets_by_reason;
 };
 
 class VioStage {

@@ -44,6 +44,9 @@ TEST_P(VioCi, StartsFromTheLioGuidesItAndIsNotWorse) {
               static_cast<long long>(c.vio_resets));
   EXPECT_EQ(c.vio_initializations, 1);
   EXPECT_EQ(c.vio_resets, 0);
+  std::int64_t by_reason = 0;
+  for (const auto& [reason, n] : with.run.vio_resets_by_reason) by_reason += n;
+  EXPECT_EQ(by_reason, c.vio_resets);
   EXPECT_GE(vio.count, 2 * c.scans_processed - 10);  // cameras at 20 Hz, LiDAR at 10 Hz: every set solved
   EXPECT_GE(c.scans_vio_guess, c.scans_processed - 3);
   EXPECT_EQ(c.reinitializations, 0);
