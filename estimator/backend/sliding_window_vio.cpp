@@ -72,7 +72,7 @@ struct SlidingWindowVio::Impl {
   KeyframeDecision decide(const VioFrame& frame, const Node& now) const;
   void initialize_depths();
   std::unique_ptr<ReprojectionFactor> reprojection(const FeatureTrack& t, const TrackObservation& o) const;
-  void add_visual_terms(const FeatureTrack& t, ceres::Problem& problem, ceres::LossFunction* loss);
+  void add_visual_terms(FeatureTrack& t, ceres::Problem& problem, ceres::LossFunction* loss);
   void solve(VioResult& result);
   int remove_outliers();
   std::string failure_reason(const Node& n, const common::NavState& predicted, int used) const;
@@ -151,10 +151,8 @@ std::unique_ptr<ReprojectionFactor> SlidingWindowVio::Impl::reprojection(const F
                                               scale(t.camera));
 }
 
-void SlidingWindowVio::Impl::add_visual_terms(const FeatureTrack& t, ceres::Problem& problem,
-                                              ceres::LossFunction* loss) {
-  auto& track = const_cast<FeatureTrack&>(t);
-  double* lambda = &track.inverse_depth;
+void SlidingWindowVio::Impl::add_visual_terms(FeatureTrack& t, ceres::Problem& problem, ceres::LossFunction* loss) {
+  double* lambda = &t.inverse_depth;
   Node* anchor = node_by_serial(t.anchor().node);
   for (std::size_t k = 1; k < t.observations.size(); ++k) {
     Node* j = node_by_serial(t.observations[k].node);
@@ -184,7 +182,7 @@ void SlidingWindowVio::Impl::solve(VioResult& result) {
   problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, prior_blocks);
   ceres::LossFunction* loss = new ceres::HuberLoss(params.huber_sigmas);  // shared: Ceres deletes it once
   result.features_used_per_camera.assign(cameras.size(), 0);
-  for (const auto& [id, t] : book.tracks()) {
+  for (auto& [id, t] : book.tracks()) {
     if (!usable(t)) continue;
     add_visual_terms(t, problem, loss);
     ++result.features_used;
