@@ -87,14 +87,7 @@ struct FixedLagSmoother::Impl {
   }
 
   void set_prior_from_sigmas(Node& n) {
-    Vector15d inv_sigma;
-    const auto& p = params;
-    inv_sigma << Eigen::Vector3d::Constant(1 / p.init_pose_sigma_m),
-        Eigen::Vector3d::Constant(1 / p.init_pose_sigma_rad),
-        Eigen::Vector3d::Constant(1 / p.init_velocity_sigma_mps),
-        Eigen::Vector3d::Constant(1 / p.init_acc_bias_sigma),
-        Eigen::Vector3d::Constant(1 / p.init_gyro_bias_sigma);
-    prior = diagonal_prior(blocks_of(n), inv_sigma);
+    prior = diagonal_prior(blocks_of(n), params.init.inverse_sigmas());
   }
 
   SmootherResult solve();
@@ -159,7 +152,7 @@ SmootherResult FixedLagSmoother::Impl::solve() {
 }
 
 std::string FixedLagSmoother::Impl::divergence_reason(const common::NavState& s) const {
-  return backend::divergence_reason(s, params.max_velocity_mps, params.max_acc_bias, params.max_gyro_bias);
+  return backend::divergence_reason(s, params.bounds);
 }
 
 // Schur complement of the oldest state out of the factors touching it (its prior, its pose

@@ -225,7 +225,7 @@ int SlidingWindowVio::Impl::remove_outliers() {
 std::string SlidingWindowVio::Impl::failure_reason(const Node& n, const common::NavState& predicted,
                                                    int used) const {
   const common::NavState s = load(n);
-  const std::string diverged = divergence_reason(s, params.max_velocity_mps, params.max_acc_bias, params.max_gyro_bias);
+  const std::string diverged = divergence_reason(s, params.bounds);
   std::ostringstream why;
   if (!diverged.empty())
     why << diverged;
@@ -326,12 +326,7 @@ void SlidingWindowVio::initialize(const common::NavState& state, const VioFrame&
   Impl& m = *impl_;
   Node& n = m.push_node(state, true);
   m.add_observations(n, frame);
-  Eigen::Matrix<double, 15, 1> inv_sigma;
-  const VioParams& p = m.params;
-  inv_sigma << Eigen::Vector3d::Constant(1 / p.init_pose_sigma_m), Eigen::Vector3d::Constant(1 / p.init_pose_sigma_rad),
-      Eigen::Vector3d::Constant(1 / p.init_velocity_sigma_mps), Eigen::Vector3d::Constant(1 / p.init_acc_bias_sigma),
-      Eigen::Vector3d::Constant(1 / p.init_gyro_bias_sigma);
-  m.prior = diagonal_prior({{n.pose, BlockKind::kPose, 7}, {n.sb, BlockKind::kVector, 9}}, inv_sigma);
+  m.prior = diagonal_prior({{n.pose, BlockKind::kPose, 7}, {n.sb, BlockKind::kVector, 9}}, m.params.init.inverse_sigmas());
   m.newest = load(n);
 }
 

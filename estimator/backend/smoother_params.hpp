@@ -1,5 +1,6 @@
 #pragma once
 // Tuning of the LIO's fixed-lag IMU smoother (the role of LIO-SAM's imuPreintegration node).
+#include "estimator/backend/state_params.hpp"
 #include "estimator/common/params.hpp"
 
 namespace emvlio::backend {
@@ -18,15 +19,9 @@ struct SmootherParams {
   double guided_pose_sigma_m = 0.05;
   double guided_pose_sigma_rad = 0.01;
   // Prior of the first state (after initialization or a reset).
-  double init_pose_sigma_m = 1e-3;
-  double init_pose_sigma_rad = 1e-3;
-  double init_velocity_sigma_mps = 1.0;
-  double init_acc_bias_sigma = 0.1;    // m/s^2
-  double init_gyro_bias_sigma = 0.01;  // rad/s
+  StatePriorSigmas init;
   // Divergence bounds: beyond these the smoother reports divergence and is re-initialized.
-  double max_velocity_mps = 30.0;
-  double max_acc_bias = 1.0;   // m/s^2
-  double max_gyro_bias = 0.2;  // rad/s
+  StateBounds bounds;
 
   template <class V>
   void visit(V& v) {
@@ -38,14 +33,8 @@ struct SmootherParams {
     v.field("degenerate_pose_sigma_rad", degenerate_pose_sigma_rad, common::Limits<double>{1e-6, 10.0});
     v.field("guided_pose_sigma_m", guided_pose_sigma_m, common::Limits<double>{1e-6, 100.0});
     v.field("guided_pose_sigma_rad", guided_pose_sigma_rad, common::Limits<double>{1e-6, 10.0});
-    v.field("init_pose_sigma_m", init_pose_sigma_m, common::Limits<double>{1e-9, 100.0});
-    v.field("init_pose_sigma_rad", init_pose_sigma_rad, common::Limits<double>{1e-9, 10.0});
-    v.field("init_velocity_sigma_mps", init_velocity_sigma_mps, common::Limits<double>{1e-6, 100.0});
-    v.field("init_acc_bias_sigma", init_acc_bias_sigma, common::Limits<double>{1e-6, 10.0});
-    v.field("init_gyro_bias_sigma", init_gyro_bias_sigma, common::Limits<double>{1e-6, 10.0});
-    v.field("max_velocity_mps", max_velocity_mps, common::Limits<double>{0.1, 1000.0});
-    v.field("max_acc_bias", max_acc_bias, common::Limits<double>{1e-3, 100.0});
-    v.field("max_gyro_bias", max_gyro_bias, common::Limits<double>{1e-4, 10.0});
+    init.visit(v);    // init_* keys
+    bounds.visit(v);  // max_* keys
   }
 };
 

@@ -2,6 +2,7 @@
 // Tuning of the multi-camera sliding-window VIO (issue #14; VINS-Mono's estimator with every
 // camera's features in one window, each camera with its own extrinsic).
 #include "estimator/backend/keyframe_policy.hpp"
+#include "estimator/backend/state_params.hpp"
 #include "estimator/common/params.hpp"
 
 namespace emvlio::backend {
@@ -24,15 +25,9 @@ struct VioParams {
   // LiDAR depth as a prior on the inverse depth: sigma = relative * depth.
   double lidar_depth_relative_sigma = 0.05;
   // Prior of the first state when the window starts from the LIO.
-  double init_pose_sigma_m = 0.01;
-  double init_pose_sigma_rad = 0.01;
-  double init_velocity_sigma_mps = 0.1;
-  double init_acc_bias_sigma = 0.1;
-  double init_gyro_bias_sigma = 0.01;
+  StatePriorSigmas init{0.01, 0.01, 0.1, 0.1, 0.01};
   // Failure detection (deliver 4): beyond these the window is reset.
-  double max_velocity_mps = 30.0;
-  double max_acc_bias = 1.0;
-  double max_gyro_bias = 0.2;
+  StateBounds bounds;
   double max_correction_m = 1.0;      // the solve moved the newest pose this far from the IMU prediction
   int min_features = 10;              // features used in the solve, over all cameras, once the window is full
   KeyframeParams keyframe;
@@ -52,14 +47,8 @@ struct VioParams {
     v.field("max_depth_m", max_depth_m, common::Limits<double>{0.1, 10000.0});
     v.field("min_triangulation_angle_deg", min_triangulation_angle_deg, common::Limits<double>{0.0, 45.0});
     v.field("lidar_depth_relative_sigma", lidar_depth_relative_sigma, common::Limits<double>{1e-4, 10.0});
-    v.field("init_pose_sigma_m", init_pose_sigma_m, common::Limits<double>{1e-9, 100.0});
-    v.field("init_pose_sigma_rad", init_pose_sigma_rad, common::Limits<double>{1e-9, 10.0});
-    v.field("init_velocity_sigma_mps", init_velocity_sigma_mps, common::Limits<double>{1e-6, 100.0});
-    v.field("init_acc_bias_sigma", init_acc_bias_sigma, common::Limits<double>{1e-6, 10.0});
-    v.field("init_gyro_bias_sigma", init_gyro_bias_sigma, common::Limits<double>{1e-6, 10.0});
-    v.field("max_velocity_mps", max_velocity_mps, common::Limits<double>{0.1, 1000.0});
-    v.field("max_acc_bias", max_acc_bias, common::Limits<double>{1e-3, 100.0});
-    v.field("max_gyro_bias", max_gyro_bias, common::Limits<double>{1e-4, 10.0});
+    init.visit(v);    // init_* keys
+    bounds.visit(v);  // max_* keys
     v.field("max_correction_m", max_correction_m, common::Limits<double>{1e-3, 1000.0});
     v.field("min_features", min_features, common::Limits<int>{0, 100000});
     v.section("keyframe", keyframe);

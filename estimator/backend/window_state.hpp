@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "estimator/backend/state_params.hpp"
 #include "estimator/common/nav_state.hpp"
 
 namespace emvlio::backend {
@@ -40,18 +41,17 @@ inline common::NavState load(const StateBlocks& n) {
 }
 
 // "" when the state is finite and within the bounds, else why not ("velocity 41.2 m/s > 30").
-inline std::string divergence_reason(const common::NavState& s, double max_velocity_mps, double max_acc_bias,
-                                     double max_gyro_bias) {
+inline std::string divergence_reason(const common::NavState& s, const StateBounds& b) {
   std::ostringstream why;
   if (!s.p_world_imu.allFinite() || !s.v_world.allFinite() || !s.q_world_imu.coeffs().allFinite() ||
       !s.bias.acc.allFinite() || !s.bias.gyro.allFinite())
     why << "non-finite state";
-  else if (s.v_world.norm() > max_velocity_mps)
-    why << "velocity " << s.v_world.norm() << " m/s > " << max_velocity_mps;
-  else if (s.bias.acc.norm() > max_acc_bias)
-    why << "accelerometer bias " << s.bias.acc.norm() << " m/s^2 > " << max_acc_bias;
-  else if (s.bias.gyro.norm() > max_gyro_bias)
-    why << "gyro bias " << s.bias.gyro.norm() << " rad/s > " << max_gyro_bias;
+  else if (s.v_world.norm() > b.max_velocity_mps)
+    why << "velocity " << s.v_world.norm() << " m/s > " << b.max_velocity_mps;
+  else if (s.bias.acc.norm() > b.max_acc_bias)
+    why << "accelerometer bias " << s.bias.acc.norm() << " m/s^2 > " << b.max_acc_bias;
+  else if (s.bias.gyro.norm() > b.max_gyro_bias)
+    why << "gyro bias " << s.bias.gyro.norm() << " rad/s > " << b.max_gyro_bias;
   return why.str();
 }
 

@@ -257,7 +257,7 @@ common::NavState Odometry::reinitialized_state(const Eigen::Isometry3d& T_world_
     const double dt = common::to_seconds(stamp - last_pose_->stamp);
     if (dt > 0.0) s.v_world = (s.p_world_imu - last_pose_->T_world_imu.translation()) / dt;
   }
-  const auto& sp = params_.lio.smoother;
+  const backend::StateBounds& sp = params_.lio.smoother.bounds;
   if (!(s.v_world.norm() < sp.max_velocity_mps)) s.v_world.setZero();
   if (state_.bias.acc.norm() < sp.max_acc_bias && state_.bias.gyro.norm() < sp.max_gyro_bias)
     s.bias = state_.bias;
