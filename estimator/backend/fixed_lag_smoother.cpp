@@ -82,12 +82,8 @@ struct FixedLagSmoother::Impl {
     return o;
   }
 
-  static std::vector<BlockSpec> blocks_of(Node& n) {
-    return {{n.pose, BlockKind::kPose, 7}, {n.sb, BlockKind::kVector, 9}};
-  }
-
   void set_prior_from_sigmas(Node& n) {
-    prior = diagonal_prior(blocks_of(n), params.init.inverse_sigmas());
+    prior = diagonal_prior(n.blocks(), params.init.inverse_sigmas());
   }
 
   SmootherResult solve();
@@ -124,7 +120,7 @@ SmootherResult FixedLagSmoother::Impl::solve() {
     problem.AddParameterBlock(n->sb, 9);
     if (n->has_measurement) problem.AddResidualBlock(pose_cost(*n), nullptr, n->pose);
   }
-  problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, nodes[0]->pose, nodes[0]->sb);
+  problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, prior.parameter_blocks());
   for (std::size_t k = 0; k < edges.size(); ++k) {
     Node& a = *nodes[k];
     Node& b = *nodes[k + 1];
@@ -167,10 +163,10 @@ void FixedLagSmoother::Impl::marginalize_oldest() {
     costs.emplace_back(c);
     terms.push_back({c, nullptr, std::move(blocks)});
   };
-  add(new LinearPriorCost(prior), {x0.pose, x0.sb});
+  add(new LinearPriorCost(prior), prior.parameter_blocks());
   if (x0.has_measurement) add(pose_cost(x0), {x0.pose});
   add(imu_cost(edges[0]), {x0.pose, x0.sb, x1.pose, x1.sb});
-  prior = marginalize(terms, blocks_of(x0), blocks_of(x1));
+  prior = marginalize(terms, x0.blocks(), x1.blocks());
   nodes.pop_front();
   edges.pop_front();
 }

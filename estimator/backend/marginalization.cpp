@@ -14,10 +14,18 @@
 
 namespace emvlio::backend {
 
-int LinearPrior::tangent_dim() const {
+int total_tangent(const std::vector<BlockSpec>& blocks) {
   int n = 0;
   for (const auto& b : blocks) n += b.tangent_size();
   return n;
+}
+
+int LinearPrior::tangent_dim() const { return total_tangent(blocks); }
+
+std::vector<double*> LinearPrior::parameter_blocks() const {
+  std::vector<double*> out;
+  for (const auto& b : blocks) out.push_back(b.block);
+  return out;
 }
 
 namespace {
@@ -132,11 +140,6 @@ void check_blocks(const std::vector<MarginalizationTerm>& terms, const std::vect
       if (!seen.count(p)) throw std::invalid_argument("marginalize: a term touches a block in neither list");
 }
 
-int total_tangent(const std::vector<BlockSpec>& blocks) {
-  int n = 0;
-  for (const auto& b : blocks) n += b.tangent_size();
-  return n;
-}
 
 }  // namespace
 

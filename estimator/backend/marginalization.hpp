@@ -38,6 +38,7 @@ struct LinearPrior {
   Eigen::VectorXd e;
   bool empty() const { return blocks.empty(); }
   int tangent_dim() const;
+  std::vector<double*> parameter_blocks() const;  // in order, for AddResidualBlock
 };
 
 // A diagonal prior at the blocks' current values: r = diag(inverse_sigmas) (x boxminus x_now).

@@ -22,13 +22,6 @@ struct Node : StateBlocks {
   std::int64_t serial = 0;
   bool keyframe = false;
   std::optional<ImuFactor> edge;  // from the previous state; none on the first
-
-  Eigen::Isometry3d T_world_imu() const {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Map<const Eigen::Quaterniond>(pose + 3).normalized().toRotationMatrix();
-    T.translation() = Eigen::Map<const Eigen::Vector3d>(pose);
-    return T;
-  }
 };
 
 ceres::CostFunction* imu_cost(const ImuFactor& f) {
@@ -177,9 +170,7 @@ void SlidingWindowVio::Impl::solve(VioResult& result) {
       problem.AddResidualBlock(imu_cost(*n.edge), nullptr, prev.pose, prev.sb, n.pose, n.sb);
     }
   }
-  std::vector<double*> prior_blocks;
-  for (const auto& b : prior.blocks) prior_blocks.push_back(b.block);
-  problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, prior_blocks);
+  problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, prior.parameter_blocks());
   ceres::LossFunction* loss = new ceres::HuberLoss(params.huber_sigmas);  // shared: Ceres deletes it once
   result.features_used_per_camera.assign(cameras.size(), 0);
   for (auto& [id, t] : book.tracks()) {
@@ -211,9 +202,10 @@ int SlidingWindowVio::Impl::remove_outliers() {
     double sum_px = 0.0;
     const Node* anchor = node_by_serial(t.anchor().node);
     for (std::size_t k = 1; ok && k < t.observations.size(); ++k) {
+      const ReprojectionFactor f(t.anchor().bearing, t.observations[k].bearing, cameras[t.camera].T_imu_cam,
+                                 scale(t.camera));  // on the stack: this runs per observation
       Eigen::Vector2d r;
-      ok = reprojection(t, t.observations[k])
-               ->evaluate(anchor->pose, node_by_serial(t.observations[k].node)->pose, t.inverse_depth, r, nullptr);
+      ok = f.evaluate(anchor->pose, node_by_serial(t.observations[k].node)->pose, t.inverse_depth, r, nullptr);
       sum_px += r.norm() * params.pixel_sigma;
     }
     if (!ok || sum_px / static_cast<double>(t.observations.size() - 1) > params.outlier_px) bad.push_back(id);
@@ -262,10 +254,9 @@ void SlidingWindowVio::Impl::reanchor_oldest_tracks(const Node& oldest) {
 std::vector<BlockSpec> SlidingWindowVio::Impl::node_blocks(const std::vector<double*>& touched) const {
   auto has = [&](const double* p) { return std::find(touched.begin(), touched.end(), p) != touched.end(); };
   std::vector<BlockSpec> out;
-  for (const auto& n : nodes) {
-    if (has(n->pose)) out.push_back({n->pose, BlockKind::kPose, 7});
-    if (has(n->sb)) out.push_back({n->sb, BlockKind::kVector, 9});
-  }
+  for (const auto& n : nodes)
+    for (const BlockSpec& b : n->blocks())
+      if (has(b.block)) out.push_back(b);
   return out;
 }
 
@@ -284,11 +275,9 @@ void SlidingWindowVio::Impl::marginalize_oldest() {
     touched.insert(touched.end(), blocks.begin(), blocks.end());
     terms.push_back({c, loss, std::move(blocks)});
   };
-  std::vector<double*> prior_blocks;
-  for (const auto& b : prior.blocks) prior_blocks.push_back(b.block);
-  add(new LinearPriorCost(prior), nullptr, prior_blocks);
+  add(new LinearPriorCost(prior), nullptr, prior.parameter_blocks());
   add(imu_cost(*x1.edge), nullptr, {x0.pose, x0.sb, x1.pose, x1.sb});
-  std::vector<BlockSpec> marginalized = {{x0.pose, BlockKind::kPose, 7}, {x0.sb, BlockKind::kVector, 9}};
+  std::vector<BlockSpec> marginalized = x0.blocks();
   for (auto& [id, t] : book.tracks()) {
     if (!usable(t) || t.anchor().node != x0.serial) continue;
     for (std::size_t k = 1; k < t.observations.size(); ++k)
@@ -326,7 +315,7 @@ void SlidingWindowVio::initialize(const common::NavState& state, const VioFrame&
   Impl& m = *impl_;
   Node& n = m.push_node(state, true);
   m.add_observations(n, frame);
-  m.prior = diagonal_prior({{n.pose, BlockKind::kPose, 7}, {n.sb, BlockKind::kVector, 9}}, m.params.init.inverse_sigmas());
+  m.prior = diagonal_prior(n.blocks(), m.params.init.inverse_sigmas());
   m.newest = load(n);
 }
 
@@ -371,7 +360,5 @@ common::Timestamp SlidingWindowVio::last_keyframe_stamp() const { return impl_->
 common::ImuBias SlidingWindowVio::last_keyframe_bias() const { return load(impl_->last_keyframe()).bias; }
 const common::NavState& SlidingWindowVio::newest() const { return impl_->newest; }
 int SlidingWindowVio::size() const { return static_cast<int>(impl_->nodes.size()); }
-int SlidingWindowVio::feature_count() const { return static_cast<int>(impl_->book.size()); }
-Eigen::Vector3d SlidingWindowVio::gravity() const { return impl_->g; }
 
 }  // namespace emvlio::backend

@@ -80,9 +80,7 @@ class SlidingWindowVio {
   common::Timestamp last_keyframe_stamp() const;
   common::ImuBias last_keyframe_bias() const;
   const common::NavState& newest() const;
-  int size() const;           // states in the window
-  int feature_count() const;  // tracks held
-  Eigen::Vector3d gravity() const;
+  int size() const;  // states in the window
 
  private:
   struct Impl;

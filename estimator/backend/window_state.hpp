@@ -5,11 +5,14 @@
 // smoother and the VIO apply after a solve.
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "estimator/backend/marginalization.hpp"
 #include "estimator/backend/state_params.hpp"
+#include "estimator/common/lie.hpp"
 #include "estimator/common/nav_state.hpp"
 
 namespace emvlio::backend {
@@ -18,6 +21,13 @@ struct StateBlocks {
   common::Timestamp stamp = 0;
   double pose[7] = {0, 0, 0, 0, 0, 0, 1};
   double sb[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+
+  // Both blocks as marginalization sees them.
+  std::vector<BlockSpec> blocks() { return {{pose, BlockKind::kPose, 7}, {sb, BlockKind::kVector, 9}}; }
+  Eigen::Isometry3d T_world_imu() const {
+    return common::make_isometry(Eigen::Map<const Eigen::Quaterniond>(pose + 3).normalized(),
+                                 Eigen::Vector3d(Eigen::Map<const Eigen::Vector3d>(pose)));
+  }
 };
 
 inline void store(const common::NavState& s, StateBlocks& n) {

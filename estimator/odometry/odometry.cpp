@@ -126,6 +126,11 @@ void Odometry::run_vio() {
 std::optional<common::NavState> Odometry::lio_state_at(common::Timestamp t) const {
   if (!initialized_ || (health_ != Health::kOk && health_ != Health::kDegraded) || t < state_.stamp)
     return std::nullopt;
+  return propagated_to(t);
+}
+
+// The newest state carried forward to t >= its stamp through the buffered IMU.
+common::NavState Odometry::propagated_to(common::Timestamp t) const {
   std::vector<imu::ImuInterval> intervals;
   sync_.imu().intervals(state_.stamp, t, intervals);
   common::NavState s = imu::propagate(state_, intervals, Eigen::Vector3d(0.0, 0.0, -gravity_mps2_));
@@ -148,9 +153,7 @@ std::optional<Eigen::Isometry3d> Odometry::vio_guess(common::Timestamp scan_end)
 std::optional<Eigen::Isometry3d> Odometry::pose_at(common::Timestamp t) const {
   if (!initialized_ || health_ == Health::kFailed) return std::nullopt;
   if (t <= state_.stamp) return state_.T_world_imu();
-  std::vector<imu::ImuInterval> intervals;
-  sync_.imu().intervals(state_.stamp, t, intervals);
-  return imu::propagate(state_, intervals, Eigen::Vector3d(0.0, 0.0, -gravity_mps2_)).T_world_imu();
+  return propagated_to(t).T_world_imu();
 }
 
 std::vector<CameraRunStats> Odometry::camera_stats() const {

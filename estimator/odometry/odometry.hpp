@@ -93,6 +93,7 @@ class Odometry {
   void record_frontend_times(const std::vector<double>& ms);
   void run_vio();
   std::optional<common::NavState> lio_state_at(common::Timestamp t) const;
+  common::NavState propagated_to(common::Timestamp t) const;
   std::optional<Eigen::Isometry3d> vio_guess(common::Timestamp scan_end) const;
 
   // The VIO as the LIO's initial-guess provider (when the host sets none).

@@ -18,8 +18,7 @@ constexpr common::Timestamp kHistoryNs = 3 * common::kNanosPerSecond;
 
 VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& imu,
                    const std::vector<common::CameraParams>& cameras)
-    : params_(params),
-      imu_(imu),
+    : imu_(imu),
       gravity_(0.0, 0.0, -imu.gravity_mps2),
       vio_(params, imu, vio_cameras(cameras)) {}
 

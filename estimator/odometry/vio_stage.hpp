@@ -54,7 +54,6 @@ class VioStage {
  private:
   backend::VioFrame frame_of(const vision::FrameSetResult& set, common::Timestamp t) const;
 
-  backend::VioParams params_;
   common::ImuParams imu_;
   Eigen::Vector3d gravity_;
   backend::SlidingWindowVio vio_;
