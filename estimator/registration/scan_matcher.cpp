@@ -122,52 +122,52 @@ ScanMatcher::Normal ScanMatcher::linearize(const common::PointVector& edges,
   return n;
 }
 
-// The projection of a step off the directions the correspondences do not constrain. H is
-// scaled by S = diag(1/sqrt(W) I3, 1/sqrt(W l2) I3), W the weight sum and l2 the weighted mean
-// squared lever arm: a unit normal gives translation information <= 1 per correspondence and
-// rotation information <= |p|^2, so the scaled eigenvalues are fractions of the best possible
-// (a direction every correspondence constrains fully is 1). The projection acts in the scaled
-// coordinates: xi = S P_s S^-1 xi.
-common::Matrix6d ScanMatcher::degeneracy_projection(const Normal& n, ScanMatchResult& result) const {
+// H scaled by S = diag(1/sqrt(W) I3, 1/sqrt(W l2) I3), W the weight sum and l2 the weighted
+// mean squared lever arm: a unit normal gives translation information <= 1 per correspondence
+// and rotation information <= |p|^2, so the scaled eigenvalues are fractions of the best
+// possible (a direction every correspondence constrains fully is 1). Computed once per
+// linearization for the degeneracy projection and the guess prior.
+ScanMatcher::ScaledInformation ScanMatcher::scaled_information(const Normal& n) {
   const double W = std::max(n.weight_sum, 1e-12);
   const double lever_sq = std::max(n.weighted_lever_sq / W, 1e-12);
-  common::Vector6d s;
-  s << Eigen::Vector3d::Constant(1.0 / std::sqrt(W)), Eigen::Vector3d::Constant(1.0 / std::sqrt(W * lever_sq));
-  const common::Matrix6d Hs = s.asDiagonal() * n.H * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig(Hs);
-  result.min_relative_eigenvalue = eig.eigenvalues()(0);
+  ScaledInformation si;
+  si.s << Eigen::Vector3d::Constant(1.0 / std::sqrt(W)), Eigen::Vector3d::Constant(1.0 / std::sqrt(W * lever_sq));
+  si.eig.compute(si.s.asDiagonal() * n.H * si.s.asDiagonal());
+  return si;
+}
+
+// The projection of a step off the directions the correspondences do not constrain: those
+// with a scaled eigenvalue below degeneracy_relative_eigenvalue get no update. The projection
+// acts in the scaled coordinates: xi = S P_s S^-1 xi.
+common::Matrix6d ScanMatcher::degeneracy_projection(const ScaledInformation& si, ScanMatchResult& result) const {
+  result.min_relative_eigenvalue = si.eig.eigenvalues()(0);
   result.degenerate_directions = 0;
   common::Matrix6d Ps = common::Matrix6d::Zero();
   for (int j = 0; j < 6; ++j) {
-    if (eig.eigenvalues()(j) < params_.degeneracy_relative_eigenvalue) {
+    if (si.eig.eigenvalues()(j) < params_.degeneracy_relative_eigenvalue) {
       ++result.degenerate_directions;
       continue;
     }
-    Ps += eig.eigenvectors().col(j) * eig.eigenvectors().col(j).transpose();
+    Ps += si.eig.eigenvectors().col(j) * si.eig.eigenvectors().col(j).transpose();
   }
   result.degenerate = result.degenerate_directions > 0;
   if (!result.degenerate) return common::Matrix6d::Identity();
-  return s.asDiagonal() * Ps * s.cwiseInverse().asDiagonal();
+  return si.s.asDiagonal() * Ps * si.s.cwiseInverse().asDiagonal();
 }
 
 // The guess as a prior on the weak directions: 1/2 e^T L e with e = log(guess^-1 T) (the right
-// perturbation's tangent, de/dxi ~ I near the guess). In the scaled coordinates of
-// degeneracy_projection (Hs = S H S), L_s = w sum v_j v_j^T over the eigenvectors with
-// lambda_j < guess_prior_below: the weight of the best information a scan gives, times w, on
-// exactly the directions the scan holds weakly; in xi, L = S^-1 L_s S^-1.
-void ScanMatcher::add_guess_prior(const Normal& n, const Eigen::Isometry3d& guess, const Eigen::Isometry3d& T,
-                                  common::Matrix6d& A, common::Vector6d& g) const {
-  const double W = std::max(n.weight_sum, 1e-12);
-  const double lever_sq = std::max(n.weighted_lever_sq / W, 1e-12);
-  common::Vector6d s;
-  s << Eigen::Vector3d::Constant(1.0 / std::sqrt(W)), Eigen::Vector3d::Constant(1.0 / std::sqrt(W * lever_sq));
-  const Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig(s.asDiagonal() * n.H * s.asDiagonal());
+// perturbation's tangent, de/dxi ~ I near the guess). In the scaled coordinates,
+// L_s = w sum v_j v_j^T over the eigenvectors with lambda_j < guess_prior_below: the weight of
+// the best information a scan gives, times w, on exactly the directions the scan holds weakly;
+// in xi, L = S^-1 L_s S^-1.
+void ScanMatcher::add_guess_prior(const ScaledInformation& si, const Eigen::Isometry3d& guess,
+                                  const Eigen::Isometry3d& T, common::Matrix6d& A, common::Vector6d& g) const {
   common::Matrix6d Ls = common::Matrix6d::Zero();
   for (int j = 0; j < 6; ++j)
-    if (eig.eigenvalues()(j) < params_.guess_prior_below)
-      Ls += eig.eigenvectors().col(j) * eig.eigenvectors().col(j).transpose();
-  const common::Matrix6d L =
-      params_.guess_prior_relative * (s.cwiseInverse().asDiagonal() * Ls * s.cwiseInverse().asDiagonal());
+    if (si.eig.eigenvalues()(j) < params_.guess_prior_below)
+      Ls += si.eig.eigenvectors().col(j) * si.eig.eigenvectors().col(j).transpose();
+  const common::Vector6d s_inv = si.s.cwiseInverse();
+  const common::Matrix6d L = params_.guess_prior_relative * (s_inv.asDiagonal() * Ls * s_inv.asDiagonal());
   A += L;
   g += L * common::se3_log(guess.inverse() * T);
 }
@@ -214,7 +214,8 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
       break;
     }
     result.ok = true;
-    const common::Matrix6d P = degeneracy_projection(n, result);
+    const ScaledInformation si = scaled_information(n);
+    const common::Matrix6d P = degeneracy_projection(si, result);
     result.constrained_projection = P;
     common::Matrix6d A = n.H;
     A.diagonal() += params_.lm_lambda * n.H.diagonal() + common::Vector6d::Constant(1e-9);
@@ -223,7 +224,7 @@ ScanMatchResult ScanMatcher::match(const common::PointVector& edges, const commo
     // LiDAR's alone, as without the VIO.
     const bool prior = guess_is_prior && result.degenerate && params_.guess_prior_relative > 0.0;
     common::Vector6d g = n.g;
-    if (prior) add_guess_prior(n, initial_guess, T, A, g);
+    if (prior) add_guess_prior(si, initial_guess, T, A, g);
     const common::Vector6d xi = prior ? common::Vector6d(A.ldlt().solve(-g)) : common::Vector6d(P * A.ldlt().solve(-g));
     T = T * common::se3_exp(xi);
     T.linear() = common::orthonormalize(T.linear());

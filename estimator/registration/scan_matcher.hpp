@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "estimator/common/lie.hpp"
@@ -100,8 +101,6 @@ class ScanMatcher {
     std::size_t inliers = 0;  // |r| <= inlier_distance_m
   };
 
-  void add_guess_prior(const Normal& n, const Eigen::Isometry3d& guess, const Eigen::Isometry3d& T,
-                       common::Matrix6d& A, common::Vector6d& g) const;
   void start_caches(std::size_t edges, std::size_t planar);
   bool neighbours(NeighborCache& cache, std::size_t i, const map::NearestNeighborMap& map,
                   const common::Point& q, ScanMatchResult& result);
@@ -111,7 +110,14 @@ class ScanMatcher {
   Normal linearize(const common::PointVector& edges, const common::PointVector& planar,
                    const Eigen::Isometry3d& T) const;
   double huber(double r) const;
-  common::Matrix6d degeneracy_projection(const Normal& n, ScanMatchResult& result) const;
+  struct ScaledInformation {
+    common::Vector6d s;  // the scaling S (diagonal)
+    Eigen::SelfAdjointEigenSolver<common::Matrix6d> eig;  // of S H S
+  };
+  static ScaledInformation scaled_information(const Normal& n);
+  common::Matrix6d degeneracy_projection(const ScaledInformation& si, ScanMatchResult& result) const;
+  void add_guess_prior(const ScaledInformation& si, const Eigen::Isometry3d& guess, const Eigen::Isometry3d& T,
+                       common::Matrix6d& A, common::Vector6d& g) const;
   void judge(const Normal& n, double last_step_ratio, std::size_t points, ScanMatchResult& result) const;
 
   ScanMatchParams params_;
