@@ -21,3 +21,8 @@ emvlio_add_test(emvlio_vio_run_tests
   LIBS emvlio_runner emvlio_sim
   LABELS integration
   TIMEOUT 900)
+emvlio_add_test(emvlio_vio_slow_tests
+  SOURCES vio_slow_test.cpp
+  LIBS emvlio_runner emvlio_sim
+  LABELS slow
+  TIMEOUT 3600)

@@ -59,6 +59,25 @@ TEST_P(VioCi, StartsFromTheLioGuidesItAndIsNotWorse) {
   EXPECT_LE(with.vio_evaluation.ape.rmse, 0.02);
 }
 
+// LIO and VIO together: the same input gives the same bytes (the frontend's workers, the
+// VIO and the LIO interleave only in input order).
+TEST(VioCiDeterminism, SameInputGivesIdenticalTrajectories) {
+  auto run = [] {
+    const runner::RunConfig cfg = shipped_config();
+    auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario("ci_quad", {{"duration_s", "5"}}), cfg.rig);
+    auto source = sim::make_sim_source(sim);
+    return runner::run_estimator(*source, cfg.estimator, source->rig().cameras);
+  };
+  const runner::RunResult a = run(), b = run();
+  ASSERT_GT(a.vio_trajectory.size(), 20u);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  ASSERT_EQ(a.vio_trajectory.size(), b.vio_trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i)
+    ASSERT_TRUE(a.trajectory[i].T_world_imu.matrix() == b.trajectory[i].T_world_imu.matrix()) << i;
+  for (std::size_t i = 0; i < a.vio_trajectory.size(); ++i)
+    ASSERT_TRUE(a.vio_trajectory[i].T_world_imu.matrix() == b.vio_trajectory[i].T_world_imu.matrix()) << i;
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenarios, VioCi, ::testing::Values("ci_quad", "ci_corridor", "ci_fast_turns", "ci_faults"));
 
 }  // namespace
