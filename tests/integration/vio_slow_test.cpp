@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 
 #include "lio_scenario.hpp"
 
@@ -40,7 +41,8 @@ TEST_P(VioSlow, HoldsTheIssueBoundWithoutAReset) {
 // 0.254, 0.047 and 0.0078 m.
 INSTANTIATE_TEST_SUITE_P(Scenarios, VioSlow,
                          ::testing::Values(VioSlowCase{"corridor", 1.0}, VioSlowCase{"open_field", 0.3},
-                                           VioSlowCase{"quad_hard", 0.03}));
+                                           VioSlowCase{"quad_hard", 0.03}),
+                         [](const ::testing::TestParamInfo<VioSlowCase>& info) { return std::string(info.param.scenario); });
 
 }  // namespace
 }  // namespace emvlio::testing
