@@ -13,5 +13,5 @@ emvlio_add_test(emvlio_vision_frontend_real_tests
   SOURCES real_frontend_test.cpp
   LIBS emvlio_vision emvlio_io opencv_video opencv_imgcodecs opencv_core nlohmann_json::nlohmann_json)
 emvlio_add_test(emvlio_vision_frontend_unit_tests
-  SOURCES frontend_unit_test.cpp affine_anchor_test.cpp
+  SOURCES frontend_unit_test.cpp affine_anchor_test.cpp two_view_test.cpp
   LIBS emvlio_vision opencv_imgproc opencv_core)
