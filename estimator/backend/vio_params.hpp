@@ -7,6 +7,38 @@
 
 namespace emvlio::backend {
 
+// Where the VIO's first state comes from (deliver 3): the LIO's state while it tracks, else a
+// visual structure from motion aligned with the IMU (auto); the LIO only; or SfM always (to
+// test and compare it while the LIO tracks).
+enum class VioInitSource { kAuto, kLio, kSfm };
+inline const common::ChoiceNames<VioInitSource> kVioInitSourceNames = {
+    {"auto", VioInitSource::kAuto}, {"lio", VioInitSource::kLio}, {"sfm", VioInitSource::kSfm}};
+
+// The visual structure from motion that starts the VIO without the LIO (VINS-Mono's
+// initialization, on the camera with the best parallax).
+struct SfmInitParams {
+  int frames = 10;                  // frame sets in the SfM window
+  double frame_interval_s = 0.15;   // at least this far apart
+  double min_parallax_px = 20.0;    // mean parallax between the pair the five-point solves
+  int min_correspondences = 30;     // between that pair, and per frame for its PnP
+  double ransac_px = 1.5;           // five-point and PnP inlier distance
+  double min_triangulation_angle_deg = 1.0;
+  int min_lidar_depths = 5;         // LiDAR depths on the SfM's points that fix its scale
+  double max_gravity_error_mps2 = 0.5;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("frames", frames, common::Limits<int>{3, 50});
+    v.field("frame_interval_s", frame_interval_s, common::Limits<double>{0.0, 2.0});
+    v.field("min_parallax_px", min_parallax_px, common::Limits<double>{0.0, 1000.0});
+    v.field("min_correspondences", min_correspondences, common::Limits<int>{8, 10000});
+    v.field("ransac_px", ransac_px, common::Limits<double>{0.01, 100.0});
+    v.field("min_triangulation_angle_deg", min_triangulation_angle_deg, common::Limits<double>{0.0, 45.0});
+    v.field("min_lidar_depths", min_lidar_depths, common::Limits<int>{1, 10000});
+    v.field("max_gravity_error_mps2", max_gravity_error_mps2, common::Limits<double>{0.01, 10.0});
+  }
+};
+
 struct VioParams {
   bool enabled = true;          // with cameras; false keeps the frontend but no estimator
   int window_size = 10;         // keyframes kept, plus the newest frame
@@ -31,6 +63,8 @@ struct VioParams {
   double max_correction_m = 1.0;      // the solve moved the newest pose this far from the IMU prediction
   int min_features = 10;              // features used in the solve, over all cameras, once the window is full
   KeyframeParams keyframe;
+  VioInitSource init_from = VioInitSource::kAuto;
+  SfmInitParams sfm;
 
   template <class V>
   void visit(V& v) {
@@ -52,6 +86,8 @@ struct VioParams {
     v.field("max_correction_m", max_correction_m, common::Limits<double>{1e-3, 1000.0});
     v.field("min_features", min_features, common::Limits<int>{0, 100000});
     v.section("keyframe", keyframe);
+    v.choice("init_from", init_from, kVioInitSourceNames);
+    v.section("sfm", sfm);
   }
 };
 

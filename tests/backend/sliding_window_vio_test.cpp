@@ -11,33 +11,18 @@
 #include "estimator/backend/sliding_window_vio.hpp"
 #include "estimator/common/lie.hpp"
 #include "synthetic_motion.hpp"
+#include "synthetic_scene.hpp"
 
 namespace emvlio::backend {
 namespace {
 
 using testing::SyntheticMotion;
 
-Eigen::Isometry3d extrinsic(int c) {
-  // Camera z along the IMU's +x (cam0) or -x (cam1), y down; offsets of a few centimetres.
-  Eigen::Matrix3d R;
-  if (c == 0) R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  else R << 0, 0, -1, 1, 0, 0, 0, -1, 0;
-  return common::make_isometry(R, c == 0 ? Eigen::Vector3d(0.08, -0.05, 0.03) : Eigen::Vector3d(-0.06, 0.07, 0.02));
-}
+Eigen::Isometry3d extrinsic(int c) { return testing::synthetic_extrinsic(c); }
 
 struct World {
-  std::vector<Eigen::Vector3d> landmarks;
+  std::vector<Eigen::Vector3d> landmarks = testing::box_landmarks(7);
   common::ImuParams imu;
-  World() {
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int k = 0; k < 1500; ++k) {  // on the walls of a 16 x 16 x 8 m box around the motion
-      Eigen::Vector3d p(8 * u(rng), 8 * u(rng), 4 * u(rng));
-      const int axis = k % 2;
-      p[axis] = (u(rng) > 0 ? 8.0 : -8.0);
-      landmarks.push_back(p);
-    }
-  }
 
   VioFrame frame(double t, int cameras, bool cam0_blind) const {
     VioFrame f;
