@@ -118,6 +118,7 @@ void Odometry::run_vio() {
   }
   OdometryCounters& c = record_.counters();
   c.vio_initializations = vio_->counters().initializations;
+  c.vio_sfm_initializations = vio_->counters().sfm_initializations;
   c.vio_resets = vio_->counters().resets;
 }
 
@@ -177,6 +178,7 @@ std::vector<ScanReport> Odometry::drain(bool force) {
 }
 
 bool Odometry::try_initialize(const common::LidarScan& scan) {
+  if (start_from_vio(scan.stamp)) return true;
   const auto init = imu::static_initialize(sync_.imu(), params_.lio.init, gravity_mps2_);
   if (!init) return false;
   state_ = common::NavState{};
@@ -184,6 +186,25 @@ bool Odometry::try_initialize(const common::LidarScan& scan) {
   state_.q_world_imu = init->q_world_imu;
   state_.bias = init->bias;
   record_.counters().static_initialization = init->was_static;
+  initialized_ = true;
+  return true;
+}
+
+// A VIO that tracks already (started by its own SfM) knows what a static start cannot while
+// moving: attitude, velocity and biases. The LIO's world keeps its convention: the IMU at the
+// first scan, zero yaw.
+bool Odometry::start_from_vio(common::Timestamp stamp) {
+  if (!vio_ || !vio_->tracking_since(stamp)) return false;
+  const auto s = vio_->state_at(stamp, sync_.imu());
+  if (!s) return false;
+  const Eigen::Matrix3d R = s->q_world_imu.toRotationMatrix();
+  const Eigen::AngleAxisd unyaw(-std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ());
+  state_ = common::NavState{};
+  state_.stamp = stamp;
+  state_.q_world_imu = Eigen::Quaterniond(unyaw * s->q_world_imu).normalized();
+  state_.v_world = unyaw * s->v_world;
+  state_.bias = s->bias;
+  record_.counters().lio_started_from_vio = true;
   initialized_ = true;
   return true;
 }

@@ -92,6 +92,7 @@ class Odometry {
   std::optional<Eigen::Isometry3d> pose_at(common::Timestamp t) const;
   void record_frontend_times(const std::vector<double>& ms);
   void run_vio();
+  bool start_from_vio(common::Timestamp stamp);
   std::optional<common::NavState> lio_state_at(common::Timestamp t) const;
   common::NavState propagated_to(common::Timestamp t) const;
   std::optional<Eigen::Isometry3d> vio_guess(common::Timestamp scan_end) const;

@@ -68,11 +68,13 @@ struct OdometryCounters {
   std::int64_t scans_match_failed = 0;
   std::int64_t camera_images = 0;
   std::int64_t reinitializations = 0;
-  std::int64_t vio_initializations = 0;  // the VIO started from the LIO's state
+  std::int64_t vio_initializations = 0;  // the VIO started (from the LIO's state or the SfM)
+  std::int64_t vio_sfm_initializations = 0;  // of those, from the visual SfM
   std::int64_t vio_resets = 0;           // the VIO failed and was reset
   std::int64_t scans_vio_guess = 0;      // scans whose matching started from the VIO's increment
   std::int64_t scans_after_failure = 0;  // received after the estimator gave up (not processed)
-  bool static_initialization = false;  // false: initialized from a moving window
+  bool static_initialization = false;  // false: initialized from a moving window (or the VIO)
+  bool lio_started_from_vio = false;   // the LIO's first state came from a tracking VIO
 };
 
 }  // namespace emvlio::odometry

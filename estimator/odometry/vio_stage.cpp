@@ -18,9 +18,11 @@ constexpr common::Timestamp kHistoryNs = 3 * common::kNanosPerSecond;
 
 VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& imu,
                    const std::vector<common::CameraParams>& cameras)
-    : imu_(imu),
+    : init_from_(params.init_from),
+      imu_(imu),
       gravity_(0.0, 0.0, -imu.gravity_mps2),
-      vio_(params, imu, vio_cameras(cameras)) {}
+      vio_(params, imu, vio_cameras(cameras)),
+      sfm_(params.sfm, imu, vio_cameras(cameras)) {}
 
 backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::Timestamp t) const {
   backend::VioFrame f;
@@ -31,16 +33,36 @@ backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::
   return f;
 }
 
+// The LIO's state while it tracks (unless init_from is sfm); else the visual SfM, which keeps
+// its window of frame sets until it succeeds.
+bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
+                              const std::optional<common::NavState>& lio_state) {
+  if (lio_state && init_from_ != backend::VioInitSource::kSfm) {
+    start(*lio_state, frame);
+    return true;
+  }
+  if (init_from_ == backend::VioInitSource::kLio) return false;
+  const auto sfm = sfm_.add(frame, imu);
+  if (!sfm) return false;
+  start(sfm->state, frame);
+  ++counters_.sfm_initializations;
+  return true;
+}
+
+void VioStage::start(const common::NavState& state, const backend::VioFrame& frame) {
+  vio_.initialize(state, frame);
+  sfm_.reset();
+  ++counters_.initializations;
+  history_.clear();
+  solved_since_init_ = false;
+}
+
 bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu,
                    const std::optional<common::NavState>& lio_state) {
   if (vio_.initialized() && t <= vio_.newest().stamp) return false;  // not after the newest: skip
   const backend::VioFrame frame = frame_of(set, t);
   if (!vio_.initialized()) {
-    if (!lio_state) return false;
-    vio_.initialize(*lio_state, frame);
-    ++counters_.initializations;
-    history_.clear();
-    solved_since_init_ = false;
+    try_initialize(frame, imu, lio_state);
     return false;
   }
   imu::Preintegration pre(imu_, vio_.last_keyframe_bias());
@@ -64,15 +86,23 @@ bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const
   return true;
 }
 
-std::optional<Eigen::Isometry3d> VioStage::pose_at(common::Timestamp t, const imu::ImuBuffer& imu) const {
+std::optional<common::NavState> VioStage::state_at(common::Timestamp t, const imu::ImuBuffer& imu) const {
   const common::NavState* base = nullptr;
   for (const auto& s : history_)
     if (s.stamp <= t) base = &s;
   if (!base) return std::nullopt;
-  if (base->stamp == t) return base->T_world_imu();
+  if (base->stamp == t) return *base;
   std::vector<imu::ImuInterval> intervals;
   imu.intervals(base->stamp, t, intervals);
-  return imu::propagate(*base, intervals, gravity_).T_world_imu();
+  common::NavState s = imu::propagate(*base, intervals, gravity_);
+  s.stamp = t;
+  return s;
+}
+
+std::optional<Eigen::Isometry3d> VioStage::pose_at(common::Timestamp t, const imu::ImuBuffer& imu) const {
+  const auto s = state_at(t, imu);
+  if (!s) return std::nullopt;
+  return s->T_world_imu();
 }
 
 bool VioStage::tracking_since(common::Timestamp t) const {

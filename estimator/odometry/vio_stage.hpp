@@ -1,7 +1,8 @@
 #pragma once
 // The multi-camera VIO inside the odometry (issue #14): each frame set of the visual frontend
 // becomes a VioFrame for backend::SlidingWindowVio, which starts from the LIO's state (LVI-SAM:
-// the LIO initializes the VIO) and restarts from it after a failure; between two scans the
+// the LIO initializes the VIO) and restarts from it after a failure, or, while the LIO is not
+// tracking, from a visual structure from motion aligned with the IMU (VisualSfmInitializer); between two scans the
 // VIO's pose increment is the LIO's initial guess (at an explicit barrier: the newest VIO state
 // at or before each scan end, propagated by the IMU). Deterministic: everything happens in
 // the order the measurements arrive.
@@ -17,13 +18,15 @@
 #include "estimator/common/nav_state.hpp"
 #include "estimator/common/rig.hpp"
 #include "estimator/imu/imu_buffer.hpp"
+#include "estimator/odometry/visual_sfm_init.hpp"
 #include "estimator/vision/multi_camera_frontend.hpp"
 
 namespace emvlio::odometry {
 
 struct VioStageCounters {
   std::int64_t frame_sets = 0;       // solved by the VIO
-  std::int64_t initializations = 0;  // from the LIO
+  std::int64_t initializations = 0;  // from the LIO or from the visual SfM
+  std::int64_t sfm_initializations = 0;  // of those, from the visual SfM
   std::int64_t resets = 0;           // failures (each followed by a re-initialization)
   std::string last_failure;
   // Resets by the reason's first word ("features", "correction", "velocity", ...).
@@ -44,6 +47,8 @@ class VioStage {
   // The VIO's pose at t: its newest state at or before t, propagated through the IMU; none when
   // it has none since its last (re-)initialization.
   std::optional<Eigen::Isometry3d> pose_at(common::Timestamp t, const imu::ImuBuffer& imu) const;
+  // The same state in full (velocity, biases), for the LIO's start in motion.
+  std::optional<common::NavState> state_at(common::Timestamp t, const imu::ImuBuffer& imu) const;
   // The first pose of the current track (since the last (re-)initialization) is at or before t.
   bool tracking_since(common::Timestamp t) const;
 
@@ -53,10 +58,16 @@ class VioStage {
 
  private:
   backend::VioFrame frame_of(const vision::FrameSetResult& set, common::Timestamp t) const;
+  bool try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
+                      const std::optional<common::NavState>& lio_state);
+  void start(const common::NavState& state, const backend::VioFrame& frame);
 
+
+  backend::VioInitSource init_from_;
   common::ImuParams imu_;
   Eigen::Vector3d gravity_;
   backend::SlidingWindowVio vio_;
+  VisualSfmInitializer sfm_;
   std::deque<common::NavState> history_;  // solved states since the last (re-)initialization
   bool solved_since_init_ = false;
   VioStageCounters counters_;

@@ -17,9 +17,13 @@ struct VioRun {
   eval::EvaluationResult vio_evaluation;  // of the VIO's own poses (vio_trajectory.tum)
 };
 
-VioRun run_with_cameras(const std::string& name) {
-  const runner::RunConfig cfg = shipped_config();
-  auto sim = std::make_shared<const sim::Simulation>(sim::load_scenario(name), cfg.rig);
+VioRun run_with_cameras(const std::string& name, backend::VioInitSource init_from = backend::VioInitSource::kAuto,
+                        std::vector<sim::FaultParams> extra_faults = {}) {
+  runner::RunConfig cfg = shipped_config();
+  cfg.estimator.vio.init_from = init_from;
+  sim::ScenarioParams scenario = sim::load_scenario(name);
+  for (const auto& f : extra_faults) scenario.faults.push_back(f);
+  auto sim = std::make_shared<const sim::Simulation>(scenario, cfg.rig);
   auto source = sim::make_sim_source(sim);  // all cameras
   VioRun out;
   out.run = runner::run_estimator(*source, cfg.estimator, source->rig().cameras);
@@ -76,6 +80,57 @@ TEST(VioCiDeterminism, SameInputGivesIdenticalTrajectories) {
     ASSERT_TRUE(a.trajectory[i].T_world_imu.matrix() == b.trajectory[i].T_world_imu.matrix()) << i;
   for (std::size_t i = 0; i < a.vio_trajectory.size(); ++i)
     ASSERT_TRUE(a.vio_trajectory[i].T_world_imu.matrix() == b.vio_trajectory[i].T_world_imu.matrix()) << i;
+}
+
+// Deliver 3's other path: the VIO started by its own visual SfM and the visual-inertial
+// alignment, not from the LIO. Forced while the LIO tracks (init_from: sfm), and by itself
+// (auto) while the LIO has nothing to track: no LiDAR scans for the first 3 s.
+void expect_sfm_started(const VioRun& r, double max_vio_ate_m) {
+  const auto& c = r.run.counters;
+  std::printf("  SfM start: initializations %lld (SfM %lld), resets %lld, guess %lld of %lld scans, "
+              "first VIO pose %.2f s, ATE %.4f m, VIO's own %.4f m\n",
+              static_cast<long long>(c.vio_initializations), static_cast<long long>(c.vio_sfm_initializations),
+              static_cast<long long>(c.vio_resets), static_cast<long long>(c.scans_vio_guess),
+              static_cast<long long>(c.scans_processed),
+              r.run.vio_trajectory.empty() ? -1.0 : common::to_seconds(r.run.vio_trajectory.front().stamp),
+              r.evaluation.ape.rmse, r.vio_evaluation.ape.rmse);
+  EXPECT_EQ(c.vio_sfm_initializations, 1);
+  EXPECT_EQ(c.vio_initializations, 1);
+  EXPECT_EQ(c.vio_resets, 0);
+  EXPECT_EQ(c.reinitializations, 0);
+  EXPECT_LE(r.vio_evaluation.ape.rmse, max_vio_ate_m);
+}
+
+TEST(VioSfmInit, ForcedWhileTheLioTracksItGuidesTheLioAsWell) {
+  const VioRun sfm = run_with_cameras("ci_quad", backend::VioInitSource::kSfm);
+  const LioScenarioRun without = run_lio_scenario("ci_quad");
+  expect_sfm_started(sfm, 0.01);
+  EXPECT_GE(sfm.run.counters.scans_vio_guess, sfm.run.counters.scans_processed - 20);  // all after the first 2 s
+  EXPECT_LE(sfm.evaluation.ape.rmse, 1.10 * without.evaluation.ape.rmse + 0.002);
+  EXPECT_FALSE(sfm.run.counters.lio_started_from_vio);  // the LIO was first
+}
+
+TEST(VioSfmInit, WithoutLidarScansAtTheStartTheVioStartsByItself) {
+  sim::FaultParams no_scans;
+  no_scans.sensor = "lidar";
+  no_scans.kind = sim::FaultKind::kDroppedScans;
+  no_scans.end_s = 3.0;
+  const VioRun r = run_with_cameras("ci_quad", backend::VioInitSource::kAuto, {no_scans});
+  expect_sfm_started(r, 0.02);
+  ASSERT_FALSE(r.run.vio_trajectory.empty());
+  EXPECT_LT(common::to_seconds(r.run.vio_trajectory.front().stamp), 3.0);  // before the LIO had a scan
+  const VioRun lio_only = run_with_cameras("ci_quad", backend::VioInitSource::kLio, {no_scans});
+  std::printf("  init_from lio: ATE %.4f m, VIO's own %.4f m\n", lio_only.evaluation.ape.rmse,
+              lio_only.vio_evaluation.ape.rmse);
+  EXPECT_EQ(lio_only.run.counters.vio_sfm_initializations, 0);
+  ASSERT_FALSE(lio_only.run.vio_trajectory.empty());
+  EXPECT_GE(common::to_seconds(lio_only.run.vio_trajectory.front().stamp), 3.0);
+  // The LIO's first scan comes in motion; the VIO that tracks since 1.4 s gives it attitude,
+  // velocity and biases (0.0044 m when written, against 0.0205 m from the moving IMU window).
+  EXPECT_TRUE(r.run.counters.lio_started_from_vio);
+  EXPECT_FALSE(lio_only.run.counters.lio_started_from_vio);
+  EXPECT_LE(r.evaluation.ape.rmse, 0.01);
+  EXPECT_LT(r.evaluation.ape.rmse, lio_only.evaluation.ape.rmse);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, VioCi, ::testing::Values("ci_quad", "ci_corridor", "ci_fast_turns", "ci_faults"));

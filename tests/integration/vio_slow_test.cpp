@@ -32,9 +32,12 @@ TEST_P(VioSlow, HoldsTheIssueBoundWithoutAReset) {
   EXPECT_LE(e.ape.rmse, p.max_ate_m);
   EXPECT_NE(r.final_health, odometry::Health::kFailed);
   EXPECT_EQ(c.reinitializations, 0);
-  if (std::string(p.scenario) != "open_field") EXPECT_EQ(c.vio_resets, 0);  // open_field: 1 when written
-  if (std::string(p.scenario) == "quad_hard")
+  if (std::string(p.scenario) != "open_field") {
+    EXPECT_EQ(c.vio_resets, 0);  // open_field: 1 when written
+  }
+  if (std::string(p.scenario) == "quad_hard") {
     EXPECT_LE(e.ape.rmse, 1.10 * run_lio_scenario("quad_hard").evaluation.ape.rmse + 0.002);
+  }
 }
 
 // Bounds: issue #14 (corridor 1.0 m, open_field 0.3 m, quad_hard 0.03 m). When written:
@@ -42,7 +45,7 @@ TEST_P(VioSlow, HoldsTheIssueBoundWithoutAReset) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, VioSlow,
                          ::testing::Values(VioSlowCase{"corridor", 1.0}, VioSlowCase{"open_field", 0.3},
                                            VioSlowCase{"quad_hard", 0.03}),
-                         [](const ::testing::TestParamInfo<VioSlowCase>& info) { return std::string(info.param.scenario); });
+                         [](const ::testing::TestParamInfo<VioSlowCase>& param) { return std::string(param.param.scenario); });
 
 }  // namespace
 }  // namespace emvlio::testing
