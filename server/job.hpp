@@ -43,6 +43,7 @@ struct JobProgress {
   std::string health = "initializing";
   std::map<std::string, odometry::StageTiming> stage_timings;
   std::vector<odometry::CameraHealth> cameras;
+  odometry::VioStatus vio;
   std::uint64_t snapshot_version = 0;
 };
 

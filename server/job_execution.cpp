@@ -79,6 +79,7 @@ void JobManager::on_publish(const EntryPtr& entry, SnapshotPtr snapshot, double 
   p.health = odometry::health_name(snapshot->health);
   p.stage_timings = snapshot->stage_timings;
   p.cameras = snapshot->cameras;
+  p.vio = snapshot->vio;
   // The server's own version: strictly increasing per job, whatever the runner numbers.
   ++p.snapshot_version;
   entry->snapshot = std::move(snapshot);

@@ -95,6 +95,22 @@ json cameras_json(const std::vector<odometry::CameraHealth>& cameras) {
   return out;
 }
 
+json vio_json(const odometry::VioStatus& v) {
+  return {{"state", v.state}, {"initializations", v.initializations}, {"sfm_initializations", v.sfm_initializations},
+          {"resets", v.resets}, {"features", v.features}, {"last_failure", v.last_failure}};
+}
+
+odometry::VioStatus vio_from_json(const json& j) {
+  odometry::VioStatus v;
+  v.state = j.value("state", std::string("off"));
+  v.initializations = j.value("initializations", std::int64_t{0});
+  v.sfm_initializations = j.value("sfm_initializations", std::int64_t{0});
+  v.resets = j.value("resets", std::int64_t{0});
+  v.features = j.value("features", 0);
+  v.last_failure = j.value("last_failure", std::string());
+  return v;
+}
+
 json progress_json(const JobProgress& p) {
   return {{"fraction", p.fraction},
           {"sensor_time_s", p.sensor_time_s},
@@ -103,7 +119,8 @@ json progress_json(const JobProgress& p) {
           {"health", p.health},
           {"snapshot_version", p.snapshot_version},
           {"stage_timings", timings_json(p.stage_timings)},
-          {"cameras", cameras_json(p.cameras)}};
+          {"cameras", cameras_json(p.cameras)},
+          {"vio", vio_json(p.vio)}};
 }
 
 json spec_json(const JobSpec& s) {
@@ -286,6 +303,7 @@ JobProgress progress_from_json(const json& p) {
                            health_from_name(c.value("health", std::string())),
                            c.value("tracked_features", 0), c.value("status", std::string()),
                            c.value("reason", std::string())});
+  out.vio = vio_from_json(p.value("vio", json::object()));
   return out;
 }
 

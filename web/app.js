@@ -94,6 +94,18 @@ function renderTimings(timings) {
   if (!entries.length) box.append(el('p', { class: 'muted', text: 'no timings yet' }));
 }
 
+// The VIO's state next to the camera lights: tracking/starting/off, its starts and resets.
+function renderVio(v) {
+  const box = $('vio-state');
+  if (!v || v.state === 'off') { box.textContent = 'VIO off'; return; }
+  const starts = v.initializations + ' start' + (v.initializations === 1 ? '' : 's') +
+    (v.sfm_initializations ? ' (' + v.sfm_initializations + ' from its own SfM)' : '');
+  box.textContent = 'VIO ' + v.state + (v.state === 'tracking' ? ' · ' + v.features + ' features' : '') + ' · ' +
+    starts + ' · ' + v.resets + ' reset' + (v.resets === 1 ? '' : 's') +
+    (v.last_failure ? ' · last: ' + v.last_failure : '');
+  box.dataset.state = v.state;
+}
+
 function renderDetail(job) {
   $('detail').hidden = false;
   $('detail-title').textContent = job.id + (job.name ? ' · ' + job.name : '') + ' · ' + inputLabel(job);
@@ -108,6 +120,7 @@ function renderDetail(job) {
     lights.append(el('li', {}, el('span', { class: 'light ' + c.health, title: verdict }), c.id + ' ' + c.tracked_features));
   }
   if (!p.cameras.length) lights.append(el('li', { class: 'muted', text: 'no cameras' }));
+  renderVio(p.vio);
   const dl = $('downloads');
   dl.replaceChildren();
   for (const a of job.artifacts) dl.append(el('li', {}, el('a', { href: withToken(a.url), download: '', text: a.name })));

@@ -310,6 +310,7 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   s->map_points = record_.map().points();  // these copies share all but the open chunk
   s->stage_timings = record_.stage_stats().summaries();
   if (visual_) s->cameras = visual_->health();
+  if (vio_) s->vio = vio_->status();
   return s;
 }
 

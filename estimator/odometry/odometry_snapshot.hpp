@@ -42,6 +42,17 @@ struct CameraHealth {
   std::string reason;  // why not ok: "no_image", "saturated", "dark", "frozen", "too_few_tracks"
 };
 
+// The VIO as the status page shows it (issue #14): "off" without it, "starting" from a
+// (re-)initialization (or while its SfM gathers frames) to its first solve, then "tracking".
+struct VioStatus {
+  std::string state = "off";
+  std::int64_t initializations = 0;      // from the LIO or its own SfM
+  std::int64_t sfm_initializations = 0;  // of those, from its own SfM
+  std::int64_t resets = 0;
+  int features = 0;                      // used in the newest solve, over all cameras
+  std::string last_failure;              // why the newest reset happened
+};
+
 struct OdometrySnapshot {
   std::uint64_t version = 0;
   common::Timestamp stamp = 0;          // sensor time of the newest processed scan
@@ -54,6 +65,7 @@ struct OdometrySnapshot {
   common::PointChunks map_points;  // world frame, a voxel sample
   std::map<std::string, StageTiming> stage_timings;
   std::vector<CameraHealth> cameras;
+  VioStatus vio;
 };
 
 }  // namespace emvlio::odometry

@@ -81,6 +81,7 @@ bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const
     return false;
   }
   solved_since_init_ = true;
+  last_features_ = r.features_used;
   history_.push_back(r.state);
   while (!history_.empty() && history_.front().stamp < t - kHistoryNs) history_.pop_front();
   return true;
@@ -103,6 +104,17 @@ std::optional<Eigen::Isometry3d> VioStage::pose_at(common::Timestamp t, const im
   const auto s = state_at(t, imu);
   if (!s) return std::nullopt;
   return s->T_world_imu();
+}
+
+VioStatus VioStage::status() const {
+  VioStatus s;
+  s.state = healthy() ? "tracking" : "starting";
+  s.initializations = counters_.initializations;
+  s.sfm_initializations = counters_.sfm_initializations;
+  s.resets = counters_.resets;
+  s.features = healthy() ? last_features_ : 0;
+  s.last_failure = counters_.last_failure;
+  return s;
 }
 
 bool VioStage::tracking_since(common::Timestamp t) const {

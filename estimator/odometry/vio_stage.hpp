@@ -18,6 +18,7 @@
 #include "estimator/common/nav_state.hpp"
 #include "estimator/common/rig.hpp"
 #include "estimator/imu/imu_buffer.hpp"
+#include "estimator/odometry/odometry_snapshot.hpp"
 #include "estimator/odometry/visual_sfm_init.hpp"
 #include "estimator/vision/multi_camera_frontend.hpp"
 
@@ -54,6 +55,7 @@ class VioStage {
 
   bool healthy() const { return vio_.initialized() && solved_since_init_; }
   const VioStageCounters& counters() const { return counters_; }
+  VioStatus status() const;
   const backend::SlidingWindowVio& estimator() const { return vio_; }
 
  private:
@@ -70,6 +72,7 @@ class VioStage {
   VisualSfmInitializer sfm_;
   std::deque<common::NavState> history_;  // solved states since the last (re-)initialization
   bool solved_since_init_ = false;
+  int last_features_ = 0;
   VioStageCounters counters_;
 };
 

@@ -61,6 +61,15 @@ TEST_P(VioCi, StartsFromTheLioGuidesItAndIsNotWorse) {
   std::printf("  VIO poses: %zu, ATE %.4f m\n", with.run.vio_trajectory.size(), with.vio_evaluation.ape.rmse);
   EXPECT_EQ(static_cast<std::int64_t>(with.run.vio_trajectory.size()), vio.count);
   EXPECT_LE(with.vio_evaluation.ape.rmse, 0.02);
+  // What the status page shows.
+  ASSERT_TRUE(with.run.final_snapshot);
+  const odometry::VioStatus& status = with.run.final_snapshot->vio;
+  EXPECT_EQ(status.state, "tracking");
+  EXPECT_EQ(status.initializations, c.vio_initializations);
+  EXPECT_EQ(status.resets, c.vio_resets);
+  EXPECT_GT(status.features, 100);
+  ASSERT_TRUE(without.run.final_snapshot);
+  EXPECT_EQ(without.run.final_snapshot->vio.state, "off");
 }
 
 // LIO and VIO together: the same input gives the same bytes (the frontend's workers, the

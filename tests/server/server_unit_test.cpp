@@ -100,6 +100,7 @@ TEST(ServerUnit, StoreRoundTripAndRestartInterruptsUnfinishedJobs) {
     running.state = JobState::kRunning;
     running.progress.fraction = 0.5;
     running.progress.stage_timings["x"] = {2, 1.0, 1.0, 1.5};
+    running.progress.vio = {"tracking", 3, 1, 2, 310, "features 4 < 10"};
     store.put(running);
     JobInfo done = running;
     done.id = make_job_id(store.next_sequence());
@@ -114,6 +115,11 @@ TEST(ServerUnit, StoreRoundTripAndRestartInterruptsUnfinishedJobs) {
   EXPECT_EQ(all[0].spec.cameras, "cam0,cam1");
   EXPECT_EQ(all[0].spec.overrides, running.spec.overrides);
   EXPECT_EQ(all[0].progress.stage_timings.at("x").p95_ms, 1.5);
+  EXPECT_EQ(all[0].progress.vio.state, "tracking");
+  EXPECT_EQ(all[0].progress.vio.sfm_initializations, 1);
+  EXPECT_EQ(all[0].progress.vio.resets, 2);
+  EXPECT_EQ(all[0].progress.vio.features, 310);
+  EXPECT_EQ(all[0].progress.vio.last_failure, "features 4 < 10");
   EXPECT_EQ(*all[1].evaluation_json, "{\"ape\": 1}");
   EXPECT_EQ(store.next_sequence(), 3);  // ids are never reused
 

@@ -3,6 +3,7 @@
 // server runs the estimator), a fake PNG "renderer" and a server on 127.0.0.1:ephemeral.
 #include <Eigen/Core>  // before httplib: <resolv.h> defines _res, which Eigen's headers use
 #include <httplib.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -50,6 +51,7 @@ class FakeRunner : public JobRunner {
       next->health = k < 2 ? odometry::Health::kInitializing : odometry::Health::kOk;
       next->stage_timings["scan_to_map"] = {k + 1, 3.0, 2.5, 5.0};
       next->cameras = {{"cam0", odometry::Health::kOk, 80, "ok", ""}};
+      next->vio = {k < 2 ? "starting" : "tracking", 1, 0, 0, k < 2 ? 0 : 240, ""};
       snap = next;
       ctx.publish(snap, (k + 1.0) / scans, 0.1 * (k + 1));
       ctx.observe_stage("scan_to_map", 0.003);
@@ -127,10 +129,11 @@ bool wait_for(httplib::Client& cli, const std::string& path, Pred pred, double t
   return false;
 }
 
+// The job's own top-level "state" (its progress holds the VIO's "state" too).
 inline std::string state_of(const std::string& job_json) {
-  std::smatch m;
-  static const std::regex re("\"state\":\"([a-z]+)\"");
-  return std::regex_search(job_json, m, re) ? m[1].str() : "";
+  const nlohmann::json j = nlohmann::json::parse(job_json, nullptr, false);
+  if (!j.is_object() || !j.contains("state") || !j["state"].is_string()) return "";
+  return j["state"].get<std::string>();
 }
 
 inline std::string id_of(const std::string& job_json) {

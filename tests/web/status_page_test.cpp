@@ -105,6 +105,7 @@ TEST(WebStatusPage, RendersJobListAndSnapshotInHeadlessChromium) {
   EXPECT_NE(dom.find("data-loaded=\"1\""), std::string::npos) << "snapshot image did not load";
   EXPECT_NE(dom.find("trajectory.tum"), std::string::npos) << "download links missing";
   EXPECT_NE(dom.find("light ok"), std::string::npos) << "camera light missing";
+  EXPECT_NE(dom.find("VIO tracking · 240 features · 1 start · 0 resets"), std::string::npos) << "VIO state missing";
 
   check_screenshot(chromium, url, 1280, 900, dir, "status_page_1280.png");
   check_screenshot(chromium, url, 390, 1600, dir, "status_page_phone.png");
