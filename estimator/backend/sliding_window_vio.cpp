@@ -68,7 +68,7 @@ struct SlidingWindowVio::Impl {
   void add_visual_terms(FeatureTrack& t, ceres::Problem& problem, ceres::LossFunction* loss);
   void solve(VioResult& result);
   int remove_outliers();
-  std::string failure_reason(const Node& n, const common::NavState& predicted, int used) const;
+  std::string failure_reason(const Node& n, const common::NavState& predicted, int used, int observed) const;
   void drop_newest();
   void marginalize_oldest();
   void reanchor_oldest_tracks(const Node& oldest);
@@ -214,8 +214,11 @@ int SlidingWindowVio::Impl::remove_outliers() {
   return static_cast<int>(bad.size());
 }
 
-std::string SlidingWindowVio::Impl::failure_reason(const Node& n, const common::NavState& predicted,
-                                                   int used) const {
+// `used`: features in the solve; `observed`: features in the newest frame set. A window not
+// yet full has few features in its solve by nature, but a frame set that sees next to nothing
+// (every camera blind) leaves the state to the IMU alone: that is a failure at once.
+std::string SlidingWindowVio::Impl::failure_reason(const Node& n, const common::NavState& predicted, int used,
+                                                   int observed) const {
   const common::NavState s = load(n);
   const std::string diverged = divergence_reason(s, params.bounds);
   std::ostringstream why;
@@ -225,6 +228,8 @@ std::string SlidingWindowVio::Impl::failure_reason(const Node& n, const common::
     why << "correction " << (s.p_world_imu - predicted.p_world_imu).norm() << " m > " << params.max_correction_m;
   else if (static_cast<int>(nodes.size()) > params.window_size && used < params.min_features)
     why << "features " << used << " < " << params.min_features;
+  else if (observed < params.min_features)
+    why << "features " << observed << " seen < " << params.min_features;
   return why.str();
 }
 
@@ -347,7 +352,7 @@ VioResult SlidingWindowVio::add_frame(const VioFrame& frame, const imu::Preinteg
   r.outliers_removed = m.remove_outliers();
   m.newest = load(now);
   r.state = m.newest;
-  r.reason = m.failure_reason(now, predicted, r.features_used);
+  r.reason = m.failure_reason(now, predicted, r.features_used, static_cast<int>(frame.observations.size()));
   r.failed = !r.reason.empty();
   if (!r.failed && now.keyframe && static_cast<int>(m.nodes.size()) > m.params.window_size) {
     m.marginalize_oldest();

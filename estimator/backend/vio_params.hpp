@@ -39,6 +39,23 @@ struct SfmInitParams {
   }
 };
 
+// The VIO against the LIO over well-constrained scans (estimator/odometry/vio_lio_check.hpp):
+// beyond these the VIO is reset with reason "disagreement".
+struct VioLioCheckParams {
+  bool enabled = true;
+  double window_s = 1.0;  // of consecutive scans whose match is ok
+  double max_m = 0.1;     // translation of the motion over the window
+  double max_rad = 0.05;  // rotation
+
+  template <class V>
+  void visit(V& v) {
+    v.field("enabled", enabled);
+    v.field("window_s", window_s, common::Limits<double>{0.1, 60.0});
+    v.field("max_m", max_m, common::Limits<double>{1e-4, 100.0});
+    v.field("max_rad", max_rad, common::Limits<double>{1e-5, 3.2});
+  }
+};
+
 struct VioParams {
   bool enabled = true;          // with cameras; false keeps the frontend but no estimator
   int window_size = 10;         // keyframes kept, plus the newest frame
@@ -61,10 +78,13 @@ struct VioParams {
   // Failure detection (deliver 4): beyond these the window is reset.
   StateBounds bounds;
   double max_correction_m = 1.0;      // the solve moved the newest pose this far from the IMU prediction
-  int min_features = 10;              // features used in the solve, over all cameras, once the window is full
+  // Features over all cameras: used in the solve once the window is full, and seen in every
+  // frame set (also the least a frame set must see to start the window).
+  int min_features = 10;
   KeyframeParams keyframe;
   VioInitSource init_from = VioInitSource::kAuto;
   SfmInitParams sfm;
+  VioLioCheckParams lio_check;
 
   template <class V>
   void visit(V& v) {
@@ -88,6 +108,7 @@ struct VioParams {
     v.section("keyframe", keyframe);
     v.choice("init_from", init_from, kVioInitSourceNames);
     v.section("sfm", sfm);
+    v.section("lio_check", lio_check);
   }
 };
 

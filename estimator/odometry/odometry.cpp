@@ -116,6 +116,10 @@ void Odometry::run_vio() {
     record_.add_stage_time("vio", watch.ms());
     vio_poses_.push_back({t, vio_->estimator().newest().T_world_imu()});
   }
+  copy_vio_counters();
+}
+
+void Odometry::copy_vio_counters() {
   OdometryCounters& c = record_.counters();
   c.vio_initializations = vio_->counters().initializations;
   c.vio_sfm_initializations = vio_->counters().sfm_initializations;
@@ -230,6 +234,12 @@ ScanReport Odometry::process_scan(const TimedScan& scan) {
   }
   report.health = health_;
   report.T_world_imu = state_.T_world_imu();
+  if (vio_ && !r.first_scan) {
+    const bool well_constrained = health_ == Health::kOk && r.verdict.trusted && r.match &&
+                                  r.match->status == registration::ScanMatchStatus::kOk;
+    vio_->check_against_lio(r.stamp, report.T_world_imu, well_constrained, sync_.imu());
+    copy_vio_counters();
+  }
   report.total_ms = total.ms();
   report.total_cpu_ms = total_cpu.ms();
   if (r.keyframe) add_keyframe_to_map_sample(r.first_scan ? r.guess : r.match->T_world_imu);

@@ -93,6 +93,7 @@ class Odometry {
   void record_frontend_times(const std::vector<double>& ms);
   void run_vio();
   bool start_from_vio(common::Timestamp stamp);
+  void copy_vio_counters();
   std::optional<common::NavState> lio_state_at(common::Timestamp t) const;
   common::NavState propagated_to(common::Timestamp t) const;
   std::optional<Eigen::Isometry3d> vio_guess(common::Timestamp scan_end) const;

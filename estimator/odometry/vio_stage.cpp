@@ -19,10 +19,13 @@ constexpr common::Timestamp kHistoryNs = 3 * common::kNanosPerSecond;
 VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& imu,
                    const std::vector<common::CameraParams>& cameras)
     : init_from_(params.init_from),
+      min_features_(params.min_features),
       imu_(imu),
       gravity_(0.0, 0.0, -imu.gravity_mps2),
       vio_(params, imu, vio_cameras(cameras)),
-      sfm_(params.sfm, imu, vio_cameras(cameras)) {}
+      sfm_(params.sfm, imu, vio_cameras(cameras)),
+      check_enabled_(params.lio_check.enabled),
+      check_(params.lio_check) {}
 
 backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::Timestamp t) const {
   backend::VioFrame f;
@@ -37,6 +40,7 @@ backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::
 // its window of frame sets until it succeeds.
 bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
                               const std::optional<common::NavState>& lio_state) {
+  if (static_cast<int>(frame.observations.size()) < min_features_) return false;  // blind: nothing to start on
   if (lio_state && init_from_ != backend::VioInitSource::kSfm) {
     start(*lio_state, frame);
     return true;
@@ -52,6 +56,7 @@ bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuff
 void VioStage::start(const common::NavState& state, const backend::VioFrame& frame) {
   vio_.initialize(state, frame);
   sfm_.reset();
+  check_.reset();
   ++counters_.initializations;
   history_.clear();
   solved_since_init_ = false;
@@ -72,12 +77,7 @@ bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const
   const backend::VioResult r = vio_.add_frame(frame, pre);
   ++counters_.frame_sets;
   if (r.failed) {
-    ++counters_.resets;
-    counters_.last_failure = r.reason;
-    ++counters_.resets_by_reason[r.reason.substr(0, r.reason.find(' '))];
-    vio_.reset();
-    history_.clear();
-    solved_since_init_ = false;
+    fail(r.reason);
     return false;
   }
   solved_since_init_ = true;
@@ -104,6 +104,24 @@ std::optional<Eigen::Isometry3d> VioStage::pose_at(common::Timestamp t, const im
   const auto s = state_at(t, imu);
   if (!s) return std::nullopt;
   return s->T_world_imu();
+}
+
+void VioStage::fail(const std::string& reason) {
+  ++counters_.resets;
+  counters_.last_failure = reason;
+  ++counters_.resets_by_reason[reason.substr(0, reason.find(' '))];
+  vio_.reset();
+  history_.clear();
+  check_.reset();
+  solved_since_init_ = false;
+}
+
+void VioStage::check_against_lio(common::Timestamp t, const Eigen::Isometry3d& T_world_imu, bool well_constrained,
+                                 const imu::ImuBuffer& imu) {
+  if (!check_enabled_) return;
+  const std::optional<Eigen::Isometry3d> vio = healthy() ? pose_at(t, imu) : std::nullopt;
+  const std::string why = check_.add(t, T_world_imu, well_constrained, vio);
+  if (!why.empty()) fail(why);
 }
 
 VioStatus VioStage::status() const {

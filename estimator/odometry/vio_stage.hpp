@@ -19,6 +19,7 @@
 #include "estimator/common/rig.hpp"
 #include "estimator/imu/imu_buffer.hpp"
 #include "estimator/odometry/odometry_snapshot.hpp"
+#include "estimator/odometry/vio_lio_check.hpp"
 #include "estimator/odometry/visual_sfm_init.hpp"
 #include "estimator/vision/multi_camera_frontend.hpp"
 
@@ -56,6 +57,10 @@ class VioStage {
   bool healthy() const { return vio_.initialized() && solved_since_init_; }
   const VioStageCounters& counters() const { return counters_; }
   VioStatus status() const;
+  // One LIO scan end: over well-constrained scans the VIO's motion must follow the LIO's
+  // (VioLioCheck); when it does not, the VIO is reset (reason "disagreement").
+  void check_against_lio(common::Timestamp t, const Eigen::Isometry3d& T_world_imu, bool well_constrained,
+                         const imu::ImuBuffer& imu);
   const backend::SlidingWindowVio& estimator() const { return vio_; }
 
  private:
@@ -63,13 +68,17 @@ class VioStage {
   bool try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
                       const std::optional<common::NavState>& lio_state);
   void start(const common::NavState& state, const backend::VioFrame& frame);
+  void fail(const std::string& reason);
 
 
   backend::VioInitSource init_from_;
+  int min_features_;
   common::ImuParams imu_;
   Eigen::Vector3d gravity_;
   backend::SlidingWindowVio vio_;
   VisualSfmInitializer sfm_;
+  bool check_enabled_;
+  VioLioCheck check_;
   std::deque<common::NavState> history_;  // solved states since the last (re-)initialization
   bool solved_since_init_ = false;
   int last_features_ = 0;

@@ -6,6 +6,8 @@
 
 #include <cstdio>
 
+#include "estimator/common/lie.hpp"
+
 #include "lio_scenario.hpp"
 
 namespace emvlio::testing {
@@ -18,15 +20,20 @@ struct VioRun {
 };
 
 VioRun run_with_cameras(const std::string& name, backend::VioInitSource init_from = backend::VioInitSource::kAuto,
-                        std::vector<sim::FaultParams> extra_faults = {}) {
+                        std::vector<sim::FaultParams> extra_faults = {},
+                        const Eigen::Isometry3d& extrinsic_error = Eigen::Isometry3d::Identity(),
+                        bool lio_check = true) {
   runner::RunConfig cfg = shipped_config();
   cfg.estimator.vio.init_from = init_from;
+  cfg.estimator.vio.lio_check.enabled = lio_check;
   sim::ScenarioParams scenario = sim::load_scenario(name);
   for (const auto& f : extra_faults) scenario.faults.push_back(f);
   auto sim = std::make_shared<const sim::Simulation>(scenario, cfg.rig);
   auto source = sim::make_sim_source(sim);  // all cameras
+  std::vector<common::CameraParams> cameras = source->rig().cameras;  // as the estimator believes them
+  for (auto& c : cameras) c.T_imu_cam = c.T_imu_cam * extrinsic_error;
   VioRun out;
-  out.run = runner::run_estimator(*source, cfg.estimator, source->rig().cameras);
+  out.run = runner::run_estimator(*source, cfg.estimator, cameras);
   out.evaluation = eval::evaluate(sim->ground_truth(200.0), out.run.trajectory);
   out.vio_evaluation = eval::evaluate(sim->ground_truth(200.0), out.run.vio_trajectory);
   return out;
@@ -140,6 +147,78 @@ TEST(VioSfmInit, WithoutLidarScansAtTheStartTheVioStartsByItself) {
   EXPECT_FALSE(lio_only.run.counters.lio_started_from_vio);
   EXPECT_LE(r.evaluation.ape.rmse, 0.01);
   EXPECT_LT(r.evaluation.ape.rmse, lio_only.evaluation.ape.rmse);
+}
+
+// A VIO that is wrong within its own bounds (every camera's extrinsic believed 30 cm and 5°
+// off: its own ATE 0.059 m against 0.0034 m, yet never a reset of its own) is caught where the
+// LIO is well constrained: reset with "disagreement" (8 times when written). 1.5° and 8 cm
+// (VIO ATE 0.012 m) stay within the check's 0.1 m per second and are not caught.
+TEST(VioLioCheckRun, AWrongExtrinsicMakesTheVioDisagreeWithTheLioAndItIsReset) {
+  const Eigen::Isometry3d error =
+      common::make_isometry(common::so3_exp(Eigen::Vector3d(0.0, 5.0 * M_PI / 180, 0.0)), Eigen::Vector3d(0.3, 0.0, 0.0));
+  const VioRun checked = run_with_cameras("ci_quad", backend::VioInitSource::kAuto, {}, error, true);
+  const VioRun unchecked = run_with_cameras("ci_quad", backend::VioInitSource::kAuto, {}, error, false);
+  const auto count = [](const VioRun& r, const std::string& reason) {
+    const auto it = r.run.vio_resets_by_reason.find(reason);
+    return it == r.run.vio_resets_by_reason.end() ? std::int64_t{0} : it->second;
+  };
+  std::printf("  wrong extrinsic: checked %lld resets (%lld disagreement), VIO ATE %.4f m, LIO %.4f m; "
+              "unchecked %lld resets, VIO ATE %.4f m, LIO %.4f m\n",
+              static_cast<long long>(checked.run.counters.vio_resets), static_cast<long long>(count(checked, "disagreement")),
+              checked.vio_evaluation.ape.rmse, checked.evaluation.ape.rmse,
+              static_cast<long long>(unchecked.run.counters.vio_resets), unchecked.vio_evaluation.ape.rmse,
+              unchecked.evaluation.ape.rmse);
+  EXPECT_GT(unchecked.vio_evaluation.ape.rmse, 0.03);  // wrong, and without the check:
+  EXPECT_EQ(unchecked.run.counters.vio_resets, 0);     // never reset, reported tracking
+  EXPECT_EQ(unchecked.run.final_snapshot->vio.state, "tracking");
+  EXPECT_GE(count(checked, "disagreement"), 3);
+  EXPECT_NE(checked.run.final_snapshot->vio.last_failure.find("disagreement"), std::string::npos);
+  EXPECT_LE(checked.evaluation.ape.rmse, 0.01);
+}
+
+// Deliver 4's "the LIO falls back to IMU propagation meanwhile": every camera black for 2 s
+// of ci_quad. The VIO resets ("features"), the scans in the blackout start from the IMU
+// prediction, the LIO holds, and after the blackout the VIO starts again from the LIO and
+// guides it once more.
+TEST(VioBlackout, TheLioFallsBackToTheImuWhileTheVioResetsAndIsGuidedAgainAfter) {
+  struct Rows : runner::ScanSink {
+    std::vector<runner::ScanRow> rows;
+    void add(const runner::ScanRow& r) override { rows.push_back(r); }
+  } sink;
+  const runner::RunConfig cfg = shipped_config();
+  sim::ScenarioParams scenario = sim::load_scenario("ci_quad");
+  for (const char* camera : {"front", "left", "right"}) {
+    sim::FaultParams f;
+    f.sensor = camera;
+    f.kind = sim::FaultKind::kBlack;
+    f.start_s = 4.0;
+    f.end_s = 6.0;
+    scenario.faults.push_back(f);
+  }
+  auto sim = std::make_shared<const sim::Simulation>(scenario, cfg.rig);
+  auto source = sim::make_sim_source(sim);
+  const runner::RunResult run = runner::run_estimator(*source, cfg.estimator, source->rig().cameras, nullptr, {}, &sink);
+  const double ate = eval::evaluate(sim->ground_truth(200.0), run.trajectory).ape.rmse;
+  const LioScenarioRun without = run_lio_scenario("ci_quad");
+  int guided_in = 0, scans_in = 0, guided_after = 0, scans_after = 0;
+  for (const auto& r : sink.rows) {
+    const double t = common::to_seconds(r.stamp) - common::to_seconds(sink.rows.front().stamp);
+    if (t > 5.0 && t < 6.0) scans_in += 1, guided_in += r.guess_from_provider;
+    if (t > 8.0) scans_after += 1, guided_after += r.guess_from_provider;
+  }
+  std::printf("  blackout: VIO resets %lld (features %lld), initializations %lld; guided %d of %d scans in it, "
+              "%d of %d after 8 s; ATE %.4f m (LIO only %.4f)\n",
+              static_cast<long long>(run.counters.vio_resets),
+              static_cast<long long>(run.vio_resets_by_reason.count("features") ? run.vio_resets_by_reason.at("features") : 0),
+              static_cast<long long>(run.counters.vio_initializations), guided_in, scans_in, guided_after, scans_after, ate,
+              without.evaluation.ape.rmse);
+  EXPECT_GE(run.counters.vio_resets, 1);
+  EXPECT_GE(run.counters.vio_initializations, 2);
+  EXPECT_GT(scans_in, 5);
+  EXPECT_EQ(guided_in, 0);  // the IMU prediction while the VIO cannot see
+  EXPECT_GE(guided_after, scans_after - 1);
+  EXPECT_EQ(run.counters.reinitializations, 0);
+  EXPECT_LE(ate, 1.10 * without.evaluation.ape.rmse + 0.002);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, VioCi, ::testing::Values("ci_quad", "ci_corridor", "ci_fast_turns", "ci_faults"));
