@@ -218,7 +218,7 @@ bool LinearPriorCost::Evaluate(double const* const* parameters, double* residual
       if (spec.kind == BlockKind::kVector) J = J_tan;
       else
         for (int row = 0; row < rows; ++row)
-          J.row(row) = lift_to_ambient(J_tan.row(row), parameters[k]);
+          J.row(row) = lift_to_ambient(Eigen::Matrix<double, 1, 6>(J_tan.row(row)), parameters[k]);
     }
     offset += t;
   }

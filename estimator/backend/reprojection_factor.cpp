@@ -81,16 +81,12 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
   residuals[0] = r[0];
   residuals[1] = r[1];
   if (!jacobians) return true;
-  for (int row = 0; row < 2; ++row) {
-    if (jacobians[0]) {
-      Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>>(jacobians[0]).row(row) =
-          lift_to_ambient(J.pose_i.row(row), parameters[0]);
-    }
-    if (jacobians[1]) {
-      Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>>(jacobians[1]).row(row) =
-          lift_to_ambient(J.pose_j.row(row), parameters[1]);
-    }
-    if (jacobians[2]) jacobians[2][row] = J.inverse_depth[row];
+  using Ambient = Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>>;
+  if (jacobians[0]) Ambient(jacobians[0], 2, 7) = lift_to_ambient(J.pose_i, parameters[0]);
+  if (jacobians[1]) Ambient(jacobians[1], 2, 7) = lift_to_ambient(J.pose_j, parameters[1]);
+  if (jacobians[2]) {
+    jacobians[2][0] = J.inverse_depth[0];
+    jacobians[2][1] = J.inverse_depth[1];
   }
   return true;
 }
@@ -98,15 +94,24 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
 // The manifold's Plus Jacobian at the pose is blockdiag(I3, M) with M = d(q Exp(dphi))/d dphi
 // = 0.5 [qw I + [qv]x ; -qv^T] (rows x y z w). M^T M = I/4 for a unit q, so 4 M^T is its
 // left inverse and J_amb = (J_dp, 4 J_dphi M^T) gives J_amb * PlusJacobian = J_tan exactly.
-Eigen::Matrix<double, 1, 7> lift_to_ambient(const Eigen::Matrix<double, 1, 6>& tangent_row, const double* pose) {
+template <int Rows>
+Eigen::Matrix<double, Rows, 7> lift_rows(const Eigen::Matrix<double, Rows, 6>& tangent, const double* pose) {
   const Eigen::Quaterniond q = Eigen::Map<const Eigen::Quaterniond>(pose + 3).normalized();
   Eigen::Matrix<double, 4, 3> M;
   M.topRows<3>() = 0.5 * (q.w() * Eigen::Matrix3d::Identity() + common::hat(q.vec()));
   M.row(3) = -0.5 * q.vec().transpose();
-  Eigen::Matrix<double, 1, 7> out;
-  out.leftCols<3>() = tangent_row.leftCols<3>();
-  out.rightCols<4>() = 4.0 * tangent_row.rightCols<3>() * M.transpose();
+  Eigen::Matrix<double, Rows, 7> out;
+  out.template leftCols<3>() = tangent.template leftCols<3>();
+  out.template rightCols<4>() = 4.0 * tangent.template rightCols<3>() * M.transpose();
   return out;
+}
+
+Eigen::Matrix<double, 1, 7> lift_to_ambient(const Eigen::Matrix<double, 1, 6>& tangent_row, const double* pose) {
+  return lift_rows<1>(tangent_row, pose);
+}
+
+Eigen::Matrix<double, 2, 7> lift_to_ambient(const Eigen::Matrix<double, 2, 6>& tangent, const double* pose) {
+  return lift_rows<2>(tangent, pose);
 }
 
 InverseDepthPrior::InverseDepthPrior(double depth_m, double sigma_depth_m) {
@@ -118,7 +123,11 @@ InverseDepthPrior::InverseDepthPrior(double depth_m, double sigma_depth_m) {
 
 bool InverseDepthPrior::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   residuals[0] = (parameters[0][0] - lambda_) * inv_sigma_;
-  if (jacobians && jacobians[0]) jacobians[0][0] = inv_sigma_;
+  residuals[1] = 0.0;
+  if (jacobians && jacobians[0]) {
+    jacobians[0][0] = inv_sigma_;
+    jacobians[0][1] = 0.0;
+  }
   return true;
 }
 

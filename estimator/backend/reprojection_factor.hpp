@@ -54,7 +54,10 @@ class ReprojectionFactor : public ceres::SizedCostFunction<2, 7, 7, 1> {
 
 // A LiDAR depth for a feature (vision's depth association) as a prior on its inverse depth:
 // r = (lambda - 1/depth) / sigma_lambda, sigma_lambda = sigma_depth / depth^2 (first order).
-class InverseDepthPrior : public ceres::SizedCostFunction<1, 1> {
+// Two residual rows, the second always zero: with every row block touching an inverse depth
+// two rows high, Ceres' Schur eliminator runs with a fixed row size (its <2, d, d> kernel)
+// instead of fully dynamic sizes.
+class InverseDepthPrior : public ceres::SizedCostFunction<2, 1> {
  public:
   // Throws std::invalid_argument unless depth_m > 0 and sigma_depth_m > 0.
   InverseDepthPrior(double depth_m, double sigma_depth_m);
@@ -67,5 +70,7 @@ class InverseDepthPrior : public ceres::SizedCostFunction<1, 1> {
 // The 1 x 7 ambient row equivalent of a 1 x 6 tangent row at the pose `pose` (p, q x y z w):
 // J_amb * PlusJacobian(pose) = J_tan for the manifold of factors.hpp. Exposed for its test.
 Eigen::Matrix<double, 1, 7> lift_to_ambient(const Eigen::Matrix<double, 1, 6>& tangent_row, const double* pose);
+// Both rows of a 2 x 6 tangent Jacobian at once (the lift matrix built once).
+Eigen::Matrix<double, 2, 7> lift_to_ambient(const Eigen::Matrix<double, 2, 6>& tangent, const double* pose);
 
 }  // namespace emvlio::backend
