@@ -324,6 +324,32 @@ void SlidingWindowVio::initialize(const common::NavState& state, const VioFrame&
   m.newest = load(n);
 }
 
+VioResult SlidingWindowVio::initialize_window(const std::vector<common::NavState>& states,
+                                             const std::vector<VioFrame>& frames,
+                                             const std::vector<imu::Preintegration>& pre) {
+  Impl& m = *impl_;
+  if (states.empty() || frames.size() != states.size() || pre.size() + 1 != states.size() ||
+      static_cast<int>(states.size()) > m.params.window_size + 1)
+    throw std::invalid_argument("SlidingWindowVio::initialize_window: states, frames and IMU intervals do not fit");
+  initialize(states[0], frames[0]);
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    Node& n = m.push_node(states[k], true);
+    n.edge.emplace(pre[k - 1], m.g);
+    m.add_observations(n, frames[k]);
+  }
+  m.initialize_depths();
+  VioResult r;
+  r.keyframe = true;
+  r.keyframe_reason = "window start";
+  m.solve(r);
+  r.outliers_removed = m.remove_outliers();
+  m.newest = load(*m.nodes.back());
+  r.state = m.newest;
+  r.reason = divergence_reason(r.state, m.params.bounds);
+  r.failed = !r.reason.empty();
+  return r;
+}
+
 bool SlidingWindowVio::initialized() const { return !impl_->nodes.empty(); }
 
 void SlidingWindowVio::reset() {

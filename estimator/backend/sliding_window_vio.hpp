@@ -68,6 +68,13 @@ class SlidingWindowVio {
   // Starts (or restarts) the window with `frame` as its first keyframe at `state` (e.g. the
   // LIO's state at the frame's stamp), held by a prior of the init_* sigmas.
   void initialize(const common::NavState& state, const VioFrame& frame);
+  // Starts the window with several keyframes at once: states[k] at frames[k], pre[k] the IMU
+  // from frames[k] to frames[k + 1] (the visual SfM's window), then solves them with every
+  // camera's features. The first state is held by the init_* prior. Throws
+  // std::invalid_argument unless the sizes agree (pre.size() + 1 == states.size() ==
+  // frames.size() >= 1) and the window holds them (states.size() <= window_size + 1).
+  VioResult initialize_window(const std::vector<common::NavState>& states, const std::vector<VioFrame>& frames,
+                              const std::vector<imu::Preintegration>& pre);
   bool initialized() const;
   void reset();
 

@@ -25,9 +25,14 @@ struct SfmInitParams {
   double min_triangulation_angle_deg = 1.0;
   int min_lidar_depths = 5;         // LiDAR depths on the SfM's points that fix its scale
   double max_gravity_error_mps2 = 0.5;
+  // The paper's future work: the SfM's window becomes the VIO's first window, every frame a
+  // keyframe, solved at once with the features of every camera (each through its extrinsic)
+  // and the IMU, instead of starting from the single-camera SfM's newest state alone.
+  bool joint_cameras = false;
 
   template <class V>
   void visit(V& v) {
+    v.field("joint_cameras", joint_cameras);
     v.field("frames", frames, common::Limits<int>{3, 50});
     v.field("frame_interval_s", frame_interval_s, common::Limits<double>{0.0, 2.0});
     v.field("min_parallax_px", min_parallax_px, common::Limits<double>{0.0, 1000.0});

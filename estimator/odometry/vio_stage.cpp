@@ -20,6 +20,7 @@ VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& im
                    const std::vector<common::CameraParams>& cameras)
     : init_from_(params.init_from),
       min_features_(params.min_features),
+      joint_sfm_(params.sfm.joint_cameras),
       imu_(imu),
       gravity_(0.0, 0.0, -imu.gravity_mps2),
       vio_(params, imu, vio_cameras(cameras)),
@@ -48,13 +49,35 @@ bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuff
   if (init_from_ == backend::VioInitSource::kLio) return false;
   const auto sfm = sfm_.add(frame, imu);
   if (!sfm) return false;
-  start(sfm->state, frame);
   ++counters_.sfm_initializations;
+  if (!joint_sfm_) {
+    start(sfm->state, frame);
+    return true;
+  }
+  begin_track();
+  return accept(vio_.initialize_window(sfm->window_states, sfm->window_frames, sfm->window_pre));
+}
+
+// A solved window: tracking on, or reset when it failed.
+bool VioStage::accept(const backend::VioResult& r) {
+  if (r.failed) {
+    fail(r.reason);
+    return false;
+  }
+  solved_since_init_ = true;
+  last_features_ = r.features_used;
+  history_.push_back(r.state);
+  while (!history_.empty() && history_.front().stamp < r.state.stamp - kHistoryNs) history_.pop_front();
   return true;
 }
 
 void VioStage::start(const common::NavState& state, const backend::VioFrame& frame) {
+  begin_track();
   vio_.initialize(state, frame);
+}
+
+// What every (re-)initialization resets.
+void VioStage::begin_track() {
   sfm_.reset();
   check_.reset();
   ++counters_.initializations;
@@ -74,17 +97,8 @@ bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const
   std::vector<imu::ImuInterval> intervals;
   imu.intervals(vio_.last_keyframe_stamp(), t, intervals);
   for (const auto& in : intervals) pre.integrate(in.acc, in.gyro, in.dt);
-  const backend::VioResult r = vio_.add_frame(frame, pre);
   ++counters_.frame_sets;
-  if (r.failed) {
-    fail(r.reason);
-    return false;
-  }
-  solved_since_init_ = true;
-  last_features_ = r.features_used;
-  history_.push_back(r.state);
-  while (!history_.empty() && history_.front().stamp < t - kHistoryNs) history_.pop_front();
-  return true;
+  return accept(vio_.add_frame(frame, pre));
 }
 
 std::optional<common::NavState> VioStage::state_at(common::Timestamp t, const imu::ImuBuffer& imu) const {

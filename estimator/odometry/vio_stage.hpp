@@ -68,11 +68,14 @@ class VioStage {
   bool try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
                       const std::optional<common::NavState>& lio_state);
   void start(const common::NavState& state, const backend::VioFrame& frame);
+  void begin_track();
+  bool accept(const backend::VioResult& r);
   void fail(const std::string& reason);
 
 
   backend::VioInitSource init_from_;
   int min_features_;
+  bool joint_sfm_;
   common::ImuParams imu_;
   Eigen::Vector3d gravity_;
   backend::SlidingWindowVio vio_;

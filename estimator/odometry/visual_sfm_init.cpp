@@ -234,6 +234,9 @@ std::optional<SfmInitResult> VisualSfmInitializer::try_initialize() {
   failure_.clear();
   SfmInitResult r;
   r.state = al.states.back();
+  r.window_states = al.states;
+  r.window_frames.assign(frames_.begin(), frames_.end());
+  r.window_pre.assign(pre_.begin(), pre_.end());
   r.camera = pair.camera;
   r.frames = static_cast<int>(frames_.size());
   r.points = structure->points;

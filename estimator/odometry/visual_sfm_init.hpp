@@ -31,6 +31,11 @@ using SfmPoints = std::map<std::uint64_t, Eigen::Vector3d>;       // in the refe
 
 struct SfmInitResult {
   common::NavState state;  // at the newest frame set, in a gravity-aligned world
+  // The whole window, for a joint start (vio.sfm.joint_cameras): a state per frame set, the
+  // frame sets, and the IMU between consecutive ones.
+  std::vector<common::NavState> window_states;
+  std::vector<backend::VioFrame> window_frames;
+  std::vector<imu::Preintegration> window_pre;
   int camera = 0;          // whose images gave the structure
   int frames = 0;
   int points = 0;

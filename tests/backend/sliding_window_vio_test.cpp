@@ -154,5 +154,46 @@ TEST(SlidingWindowVio, FailsWhenNoCameraSeesAnythingAndSameInputGivesSameBytes) 
   EXPECT_TRUE(failed);
 }
 
+// The joint start (vio.sfm.joint_cameras): a whole SfM-like window at once, its states a few
+// centimetres and 5 cm/s off the truth, solved with both cameras and the IMU; the window then
+// runs on from there.
+TEST(SlidingWindowVio, AWindowStartSolvesEveryFrameWithEveryCamera) {
+  const World w;
+  VioParams params = fast_keyframes();
+  params.window_size = 10;
+  std::vector<VioCamera> cams = {{extrinsic(0), 400.0}, {extrinsic(1), 400.0}};
+  SlidingWindowVio vio(params, w.imu, cams);
+  std::vector<common::NavState> states;
+  std::vector<VioFrame> frames;
+  std::vector<imu::Preintegration> pre;
+  for (int k = 0; k < 10; ++k) {
+    const double t = 0.15 * k;
+    common::NavState s = SyntheticMotion::state(t);
+    s.p_world_imu += Eigen::Vector3d(0.02, -0.03, 0.01) * (k % 3);
+    s.v_world += Eigen::Vector3d(0.05, 0.0, -0.03);
+    states.push_back(s);
+    frames.push_back(w.frame(t, 2, false));
+    if (k > 0) pre.push_back(w.preintegrate(0.15 * (k - 1), t, common::ImuBias{}));
+  }
+  const VioResult r = vio.initialize_window(states, frames, pre);
+  ASSERT_FALSE(r.failed) << r.reason;
+  EXPECT_EQ(vio.size(), 10);
+  EXPECT_GT(r.features_used_per_camera[0], 20);
+  EXPECT_GT(r.features_used_per_camera[1], 20);
+  // Positions relative to the first state (the prior holds it where it was put).
+  const double t_end = 1.35;
+  EXPECT_LT(position_error(r.state, t_end), 5e-3);
+  EXPECT_LT(rotation_error(r.state, t_end), 1e-3);
+  EXPECT_LT((r.state.v_world - SyntheticMotion::v(t_end)).norm(), 0.01);
+  for (int k = 1; k <= 20; ++k) {
+    const double t = t_end + 0.05 * k;
+    const VioResult next = vio.add_frame(
+        w.frame(t, 2, false), w.preintegrate(common::to_seconds(vio.last_keyframe_stamp()), t, vio.last_keyframe_bias()));
+    ASSERT_FALSE(next.failed) << next.reason;
+    EXPECT_LT(position_error(next.state, t), 5e-3) << t;
+  }
+  EXPECT_THROW(vio.initialize_window(states, frames, {}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace emvlio::backend

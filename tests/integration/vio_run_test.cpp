@@ -22,9 +22,10 @@ struct VioRun {
 VioRun run_with_cameras(const std::string& name, backend::VioInitSource init_from = backend::VioInitSource::kAuto,
                         std::vector<sim::FaultParams> extra_faults = {},
                         const Eigen::Isometry3d& extrinsic_error = Eigen::Isometry3d::Identity(),
-                        bool lio_check = true) {
+                        bool lio_check = true, bool joint_sfm = false) {
   runner::RunConfig cfg = shipped_config();
   cfg.estimator.vio.init_from = init_from;
+  cfg.estimator.vio.sfm.joint_cameras = joint_sfm;
   cfg.estimator.vio.lio_check.enabled = lio_check;
   sim::ScenarioParams scenario = sim::load_scenario(name);
   for (const auto& f : extra_faults) scenario.faults.push_back(f);
@@ -124,6 +125,16 @@ TEST(VioSfmInit, ForcedWhileTheLioTracksItGuidesTheLioAsWell) {
   EXPECT_GE(sfm.run.counters.scans_vio_guess, sfm.run.counters.scans_processed - 20);  // all after the first 2 s
   EXPECT_LE(sfm.evaluation.ape.rmse, 1.10 * without.evaluation.ape.rmse + 0.002);
   EXPECT_FALSE(sfm.run.counters.lio_started_from_vio);  // the LIO was first
+}
+
+// The option: the SfM's whole window solved at once with every camera (vio.sfm.joint_cameras).
+TEST(VioSfmInit, TheJointStartSolvesTheSfmWindowWithEveryCamera) {
+  const VioRun joint =
+      run_with_cameras("ci_quad", backend::VioInitSource::kSfm, {}, Eigen::Isometry3d::Identity(), true, true);
+  expect_sfm_started(joint, 0.01);
+  // Its first pose is the window's newest frame set, solved: the VIO tracks from the start.
+  EXPECT_EQ(joint.run.final_snapshot->vio.state, "tracking");
+  EXPECT_GE(joint.run.counters.scans_vio_guess, joint.run.counters.scans_processed - 20);
 }
 
 TEST(VioSfmInit, WithoutLidarScansAtTheStartTheVioStartsByItself) {

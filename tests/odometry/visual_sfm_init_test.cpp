@@ -97,6 +97,12 @@ TEST(VisualSfmInit, RecoversVelocityAttitudeAndGyroBiasWithLidarScale) {
   EXPECT_GE(r->points, 50);
   EXPECT_LE(t, 1.6);  // the first full window: 10 frame sets 0.15 s apart
   expect_true_state(*r, t);
+  // The whole window, for a joint start: its newest state is the result's.
+  ASSERT_EQ(r->window_states.size(), 10u);
+  EXPECT_EQ(r->window_frames.size(), 10u);
+  EXPECT_EQ(r->window_pre.size(), 9u);
+  EXPECT_EQ(r->window_states.back().p_world_imu, r->state.p_world_imu);
+  EXPECT_EQ(r->window_frames.back().stamp, r->state.stamp);
 }
 
 TEST(VisualSfmInit, RecoversTheScaleFromTheImuWithoutLidarDepths) {
