@@ -96,6 +96,27 @@ Eigen::Matrix<double, 3, 2> tangent_of(const Eigen::Vector3d& g) {
 
 Eigen::VectorXd solve(const LinearSystem& s) { return s.A.colPivHouseholderQr().solve(s.b); }
 
+// The frames' states in the world: z up (gravity -z), c0's heading kept; velocities from x.
+std::vector<common::NavState> states_in_world(const std::vector<SfmFrame>& frames,
+                                              const std::vector<imu::Preintegration>& pre, const Eigen::VectorXd& x,
+                                              const Alignment& a, const Eigen::Vector3d& p_ic, double gravity_mps2) {
+  const Eigen::Matrix3d R_w_c0 =
+      Eigen::Quaterniond::FromTwoVectors(a.gravity_c0, Eigen::Vector3d(0, 0, -gravity_mps2)).toRotationMatrix();
+  std::vector<common::NavState> out;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const SfmFrame& f = frames[k];
+    common::NavState s;
+    s.stamp = f.stamp;
+    s.q_world_imu = Eigen::Quaterniond(R_w_c0 * f.R_c0_imu).normalized();
+    s.p_world_imu = R_w_c0 * (a.scale * f.p_c0_cam - f.R_c0_imu * p_ic);
+    s.v_world = R_w_c0 * x.segment<3>(3 * static_cast<Eigen::Index>(k));
+    s.bias = pre[std::min(k, pre.size() - 1)].linearization_bias();
+    s.bias.gyro = a.gyro_bias;
+    out.push_back(s);
+  }
+  return out;
+}
+
 }  // namespace
 
 Alignment align_visual_inertial(const std::vector<SfmFrame>& frames, const std::vector<imu::Preintegration>& pre,
@@ -140,20 +161,7 @@ Alignment align_visual_inertial(const std::vector<SfmFrame>& frames, const std::
     return out;
   }
   out.gravity_c0 = g;
-  // The world: z up (gravity -z), c0's heading kept.
-  const Eigen::Matrix3d R_w_c0 =
-      Eigen::Quaterniond::FromTwoVectors(g, Eigen::Vector3d(0, 0, -params.gravity_mps2)).toRotationMatrix();
-  for (int k = 0; k < n; ++k) {
-    const SfmFrame& f = frames[static_cast<std::size_t>(k)];
-    common::NavState s;
-    s.stamp = f.stamp;
-    s.q_world_imu = Eigen::Quaterniond(R_w_c0 * f.R_c0_imu).normalized();
-    s.p_world_imu = R_w_c0 * (out.scale * f.p_c0_cam - f.R_c0_imu * p_ic);
-    s.v_world = R_w_c0 * x.segment<3>(3 * k);
-    s.bias = pre[static_cast<std::size_t>(std::min(k, n - 2))].linearization_bias();
-    s.bias.gyro = out.gyro_bias;
-    out.states.push_back(s);
-  }
+  out.states = states_in_world(frames, pre, x, out, p_ic, params.gravity_mps2);
   return out;
 }
 
