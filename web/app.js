@@ -97,13 +97,13 @@ function renderTimings(timings) {
 // The VIO's state next to the camera lights: tracking/starting/off, its starts and resets.
 function renderVio(v) {
   const box = $('vio-state');
+  box.dataset.state = v ? v.state : 'off';
   if (!v || v.state === 'off') { box.textContent = 'VIO off'; return; }
   const starts = v.initializations + ' start' + (v.initializations === 1 ? '' : 's') +
     (v.sfm_initializations ? ' (' + v.sfm_initializations + ' from its own SfM)' : '');
   box.textContent = 'VIO ' + v.state + (v.state === 'tracking' ? ' · ' + v.features + ' features' : '') + ' · ' +
     starts + ' · ' + v.resets + ' reset' + (v.resets === 1 ? '' : 's') +
     (v.last_failure ? ' · last: ' + v.last_failure : '');
-  box.dataset.state = v.state;
 }
 
 function renderDetail(job) {

@@ -113,4 +113,8 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 
 double rotation_angle(const Eigen::Matrix3d& R) { return so3_log(R).norm(); }
 
+Eigen::Quaterniond unyaw(const Eigen::Matrix3d& R) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(-std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ()));
+}
+
 }  // namespace emvlio::common

@@ -39,4 +39,8 @@ Eigen::Isometry3d interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3
 // Rotation angle [rad] of R, in [0, pi].
 double rotation_angle(const Eigen::Matrix3d& R);
 
+// The rotation about world z that takes R's heading (yaw, from its x axis) to zero:
+// unyaw(R) * R has zero yaw and R's roll and pitch.
+Eigen::Quaterniond unyaw(const Eigen::Matrix3d& R);
+
 }  // namespace emvlio::common

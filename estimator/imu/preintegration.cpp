@@ -108,4 +108,13 @@ Vector9d Preintegration::residual(const common::NavState& i, const common::NavSt
   return r;
 }
 
+Preintegration preintegrate(const ImuBuffer& buffer, common::Timestamp t0, common::Timestamp t1,
+                            const common::ImuParams& noise, const common::ImuBias& bias) {
+  Preintegration pre(noise, bias);
+  std::vector<ImuInterval> intervals;
+  buffer.intervals(t0, t1, intervals);
+  for (const auto& in : intervals) pre.integrate(in.acc, in.gyro, in.dt);
+  return pre;
+}
+
 }  // namespace emvlio::imu

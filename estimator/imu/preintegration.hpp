@@ -8,6 +8,7 @@
 
 #include "estimator/common/nav_state.hpp"
 #include "estimator/common/rig.hpp"
+#include "estimator/imu/imu_buffer.hpp"
 
 namespace emvlio::imu {
 
@@ -72,5 +73,9 @@ class Preintegration {
   Eigen::Matrix3d dp_dba_ = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d dp_dbg_ = Eigen::Matrix3d::Zero();
 };
+
+// The buffered IMU from t0 to t1 (ImuBuffer::intervals) integrated at the linearization bias.
+Preintegration preintegrate(const ImuBuffer& buffer, common::Timestamp t0, common::Timestamp t1,
+                            const common::ImuParams& noise, const common::ImuBias& bias);
 
 }  // namespace emvlio::imu

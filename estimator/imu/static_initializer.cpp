@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "estimator/common/lie.hpp"
+
 namespace emvlio::imu {
 
 Eigen::Quaterniond gravity_aligned_rotation(const Eigen::Vector3d& mean_acc) {
@@ -9,10 +11,7 @@ Eigen::Quaterniond gravity_aligned_rotation(const Eigen::Vector3d& mean_acc) {
   // yaw; remove it so the world x axis follows the IMU's initial heading.
   const Eigen::Quaterniond q =
       Eigen::Quaterniond::FromTwoVectors(mean_acc.normalized(), Eigen::Vector3d::UnitZ());
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
-  const Eigen::Quaterniond unyaw(Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()));
-  return (unyaw * q).normalized();
+  return (common::unyaw(q.toRotationMatrix()) * q).normalized();
 }
 
 std::optional<StaticInitResult> static_initialize(const ImuBuffer& buffer,

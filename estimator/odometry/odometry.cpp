@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "estimator/common/lie.hpp"
 #include "estimator/imu/propagation.hpp"
 #include "estimator/imu/static_initializer.hpp"
 
@@ -201,11 +202,10 @@ bool Odometry::start_from_vio(common::Timestamp stamp) {
   if (!vio_ || !vio_->tracking_since(stamp)) return false;
   const auto s = vio_->state_at(stamp, sync_.imu());
   if (!s) return false;
-  const Eigen::Matrix3d R = s->q_world_imu.toRotationMatrix();
-  const Eigen::AngleAxisd unyaw(-std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ());
+  const Eigen::Quaterniond unyaw = common::unyaw(s->q_world_imu.toRotationMatrix());
   state_ = common::NavState{};
   state_.stamp = stamp;
-  state_.q_world_imu = Eigen::Quaterniond(unyaw * s->q_world_imu).normalized();
+  state_.q_world_imu = (unyaw * s->q_world_imu).normalized();
   state_.v_world = unyaw * s->v_world;
   state_.bias = s->bias;
   record_.counters().lio_started_from_vio = true;

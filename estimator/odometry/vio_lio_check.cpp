@@ -8,7 +8,7 @@ namespace emvlio::odometry {
 
 std::string VioLioCheck::add(common::Timestamp t, const Eigen::Isometry3d& lio, bool well_constrained,
                              const std::optional<Eigen::Isometry3d>& vio) {
-  if (!well_constrained || !vio) {
+  if (!params_.enabled || !well_constrained || !vio) {
     run_.clear();
     return "";
   }

@@ -24,7 +24,8 @@ class VioLioCheck {
 
   // One scan end: the LIO's pose, whether its match was well constrained, and the VIO's pose
   // at the same time (none while it does not track). Returns why the two disagree ("" when
-  // they agree or there is no verdict yet); the run starts again after a disagreement.
+  // they agree, there is no verdict yet, or the check is disabled); the run starts again
+  // after a disagreement.
   std::string add(common::Timestamp t, const Eigen::Isometry3d& lio, bool well_constrained,
                   const std::optional<Eigen::Isometry3d>& vio);
   void reset() { run_.clear(); }

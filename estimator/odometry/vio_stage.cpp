@@ -18,14 +18,11 @@ constexpr common::Timestamp kHistoryNs = 3 * common::kNanosPerSecond;
 
 VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& imu,
                    const std::vector<common::CameraParams>& cameras)
-    : init_from_(params.init_from),
-      min_features_(params.min_features),
-      joint_sfm_(params.sfm.joint_cameras),
+    : params_(params),
       imu_(imu),
       gravity_(0.0, 0.0, -imu.gravity_mps2),
       vio_(params, imu, vio_cameras(cameras)),
       sfm_(params.sfm, imu, vio_cameras(cameras)),
-      check_enabled_(params.lio_check.enabled),
       check_(params.lio_check) {}
 
 backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::Timestamp t) const {
@@ -41,17 +38,17 @@ backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::
 // its window of frame sets until it succeeds.
 bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
                               const std::optional<common::NavState>& lio_state) {
-  if (static_cast<int>(frame.observations.size()) < min_features_) return false;  // blind: nothing to start on
-  if (lio_state && init_from_ != backend::VioInitSource::kSfm) {
+  if (static_cast<int>(frame.observations.size()) < params_.min_features) return false;  // blind: nothing to start on
+  if (lio_state && params_.init_from != backend::VioInitSource::kSfm) {
     start(*lio_state, frame);
     return true;
   }
-  if (init_from_ == backend::VioInitSource::kLio) return false;
+  if (params_.init_from == backend::VioInitSource::kLio) return false;
   const auto sfm = sfm_.add(frame, imu);
   if (!sfm) return false;
   ++counters_.sfm_initializations;
-  if (!joint_sfm_) {
-    start(sfm->state, frame);
+  if (!params_.sfm.joint_cameras) {
+    start(sfm->state(), frame);
     return true;
   }
   begin_track();
@@ -93,12 +90,9 @@ bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const
     try_initialize(frame, imu, lio_state);
     return false;
   }
-  imu::Preintegration pre(imu_, vio_.last_keyframe_bias());
-  std::vector<imu::ImuInterval> intervals;
-  imu.intervals(vio_.last_keyframe_stamp(), t, intervals);
-  for (const auto& in : intervals) pre.integrate(in.acc, in.gyro, in.dt);
   ++counters_.frame_sets;
-  return accept(vio_.add_frame(frame, pre));
+  return accept(
+      vio_.add_frame(frame, imu::preintegrate(imu, vio_.last_keyframe_stamp(), t, imu_, vio_.last_keyframe_bias())));
 }
 
 std::optional<common::NavState> VioStage::state_at(common::Timestamp t, const imu::ImuBuffer& imu) const {
@@ -132,7 +126,6 @@ void VioStage::fail(const std::string& reason) {
 
 void VioStage::check_against_lio(common::Timestamp t, const Eigen::Isometry3d& T_world_imu, bool well_constrained,
                                  const imu::ImuBuffer& imu) {
-  if (!check_enabled_) return;
   const std::optional<Eigen::Isometry3d> vio = healthy() ? pose_at(t, imu) : std::nullopt;
   const std::string why = check_.add(t, T_world_imu, well_constrained, vio);
   if (!why.empty()) fail(why);

@@ -73,14 +73,11 @@ class VioStage {
   void fail(const std::string& reason);
 
 
-  backend::VioInitSource init_from_;
-  int min_features_;
-  bool joint_sfm_;
+  backend::VioParams params_;
   common::ImuParams imu_;
   Eigen::Vector3d gravity_;
   backend::SlidingWindowVio vio_;
   VisualSfmInitializer sfm_;
-  bool check_enabled_;
   VioLioCheck check_;
   std::deque<common::NavState> history_;  // solved states since the last (re-)initialization
   bool solved_since_init_ = false;

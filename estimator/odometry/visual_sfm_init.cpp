@@ -115,11 +115,7 @@ std::optional<SfmInitResult> VisualSfmInitializer::add(const backend::VioFrame& 
   if (!frames_.empty()) {
     const common::Timestamp last = frames_.back().stamp;
     if (frame.stamp <= last || common::to_seconds(frame.stamp - last) < params_.frame_interval_s) return std::nullopt;
-    imu::Preintegration pre(imu_, common::ImuBias{});
-    std::vector<imu::ImuInterval> intervals;
-    imu.intervals(last, frame.stamp, intervals);
-    for (const auto& in : intervals) pre.integrate(in.acc, in.gyro, in.dt);
-    pre_.push_back(pre);
+    pre_.push_back(imu::preintegrate(imu, last, frame.stamp, imu_, common::ImuBias{}));
   }
   frames_.push_back(frame);
   while (static_cast<int>(frames_.size()) > params_.frames) {
@@ -233,12 +229,10 @@ std::optional<SfmInitResult> VisualSfmInitializer::try_initialize() {
   if (!al.ok()) return fail("alignment: " + al.failure);
   failure_.clear();
   SfmInitResult r;
-  r.state = al.states.back();
   r.window_states = al.states;
   r.window_frames.assign(frames_.begin(), frames_.end());
   r.window_pre.assign(pre_.begin(), pre_.end());
   r.camera = pair.camera;
-  r.frames = static_cast<int>(frames_.size());
   r.points = structure->points;
   r.scale = al.scale;
   r.scale_from_lidar = structure->lidar_scale.has_value();

@@ -30,17 +30,17 @@ using SfmPoses = std::vector<std::optional<Eigen::Isometry3d>>;   // T_ref_cam p
 using SfmPoints = std::map<std::uint64_t, Eigen::Vector3d>;       // in the reference camera frame
 
 struct SfmInitResult {
-  common::NavState state;  // at the newest frame set, in a gravity-aligned world
-  // The whole window, for a joint start (vio.sfm.joint_cameras): a state per frame set, the
-  // frame sets, and the IMU between consecutive ones.
+  // The whole window, in a gravity-aligned world: a state per frame set, the frame sets, and
+  // the IMU between consecutive ones (all of it for a joint start, vio.sfm.joint_cameras).
   std::vector<common::NavState> window_states;
   std::vector<backend::VioFrame> window_frames;
   std::vector<imu::Preintegration> window_pre;
   int camera = 0;          // whose images gave the structure
-  int frames = 0;
   int points = 0;
   double scale = 0.0;
   bool scale_from_lidar = false;
+  // The state at the newest frame set: where a single-state start begins.
+  const common::NavState& state() const { return window_states.back(); }
 };
 
 class VisualSfmInitializer {

@@ -74,7 +74,7 @@ std::optional<SfmInitResult> run(bool with_depth, bool still, double& t_done, st
 }
 
 void expect_true_state(const SfmInitResult& r, double t) {
-  const common::NavState& s = r.state;
+  const common::NavState& s = r.state();
   EXPECT_EQ(s.stamp, common::from_seconds(t));
   const Eigen::Matrix3d R_true = SyntheticMotion::R(t);
   // Attitude against gravity: the body's up vector in the world.
@@ -101,8 +101,8 @@ TEST(VisualSfmInit, RecoversVelocityAttitudeAndGyroBiasWithLidarScale) {
   ASSERT_EQ(r->window_states.size(), 10u);
   EXPECT_EQ(r->window_frames.size(), 10u);
   EXPECT_EQ(r->window_pre.size(), 9u);
-  EXPECT_EQ(r->window_states.back().p_world_imu, r->state.p_world_imu);
-  EXPECT_EQ(r->window_frames.back().stamp, r->state.stamp);
+  EXPECT_EQ(r->window_states.back().p_world_imu, r->state().p_world_imu);
+  EXPECT_EQ(r->window_frames.back().stamp, r->state().stamp);
 }
 
 TEST(VisualSfmInit, RecoversTheScaleFromTheImuWithoutLidarDepths) {
