@@ -5,6 +5,7 @@
 #include "estimator/io/atomic_file.hpp"
 #include "server/http_guards.hpp"
 #include "server/http_impl.hpp"
+#include "server/http_task_queue.hpp"
 #include "server/job_json.hpp"
 #include "server/job_manager.hpp"
 #include "server/render_worker.hpp"
@@ -135,8 +136,11 @@ void HttpServer::Impl::configure() {
   // Headers and body go out in separate writes: without TCP_NODELAY, Nagle + delayed ACK add
   // ~40 ms to every keep-alive response.
   server.set_tcp_nodelay(true);
-  const std::size_t threads = static_cast<std::size_t>(params.http_threads + params.max_sse_streams);
-  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // A thread per connection up to the cap (http_task_queue.hpp): slow clients hold threads of
+  // their own, not the pool everyone else waits on.
+  const auto initial = static_cast<std::size_t>(params.http_threads);
+  const auto cap = static_cast<std::size_t>(params.max_connection_threads);
+  server.new_task_queue = [initial, cap] { return new ElasticTaskQueue(initial, cap); };
   // The page loads its script, style and images from this server only and is never framed.
   server.set_default_headers({{"X-Content-Type-Options", "nosniff"},
                               {"Referrer-Policy", "no-referrer"},

@@ -286,6 +286,25 @@ odometry::Health health_from_name(const std::string& name) {
   return odometry::Health::kInitializing;
 }
 
+std::map<std::string, odometry::StageTiming> timings_from_json(const json& timings) {
+  std::map<std::string, odometry::StageTiming> out;
+  if (!timings.is_object()) return out;
+  for (const auto& [name, t] : timings.items())
+    out[name] = {t.value("count", std::int64_t{0}), t.value("mean_ms", 0.0), t.value("median_ms", 0.0),
+                 t.value("p95_ms", 0.0)};
+  return out;
+}
+
+std::vector<odometry::CameraHealth> cameras_from_json(const json& cameras) {
+  std::vector<odometry::CameraHealth> out;
+  if (!cameras.is_array()) return out;
+  for (const auto& c : cameras)
+    out.push_back({c.value("id", std::string()), health_from_name(c.value("health", std::string())),
+                   c.value("tracked_features", 0), c.value("status", std::string()),
+                   c.value("reason", std::string())});
+  return out;
+}
+
 JobProgress progress_from_json(const json& p) {
   JobProgress out;
   out.fraction = p.value("fraction", 0.0);
@@ -294,15 +313,8 @@ JobProgress progress_from_json(const json& p) {
   out.scans_processed = p.value("scans_processed", std::int64_t{0});
   out.health = p.value("health", std::string("initializing"));
   out.snapshot_version = p.value("snapshot_version", std::uint64_t{0});
-  const json timings = p.value("stage_timings", json::object());  // items() needs an lvalue
-  for (const auto& [name, t] : timings.items())
-    out.stage_timings[name] = {t.value("count", std::int64_t{0}), t.value("mean_ms", 0.0),
-                               t.value("median_ms", 0.0), t.value("p95_ms", 0.0)};
-  for (const auto& c : p.value("cameras", json::array()))
-    out.cameras.push_back({c.value("id", std::string()),
-                           health_from_name(c.value("health", std::string())),
-                           c.value("tracked_features", 0), c.value("status", std::string()),
-                           c.value("reason", std::string())});
+  out.stage_timings = timings_from_json(p.value("stage_timings", json::object()));
+  out.cameras = cameras_from_json(p.value("cameras", json::array()));
   out.vio = vio_from_json(p.value("vio", json::object()));
   return out;
 }
@@ -345,6 +357,20 @@ std::string stats_to_json(const JobInfo& info, double wall_time_s) {
   j["state"] = job_state_name(info.state);
   j["wall_time_s"] = wall_time_s;
   return j.dump(2, ' ', false, json::error_handler_t::replace);
+}
+
+std::string snapshot_extras_to_json(const odometry::OdometrySnapshot& s) {
+  return dump_json(json{{"stage_timings", timings_json(s.stage_timings)},
+                        {"cameras", cameras_json(s.cameras)},
+                        {"vio", vio_json(s.vio)}});
+}
+
+void snapshot_extras_from_json(const std::string& text, odometry::OdometrySnapshot& s) {
+  const json j = json::parse(text);  // throws json::parse_error (a std::exception) when foreign
+  if (!j.is_object()) throw std::runtime_error("snapshot extras: not a JSON object");
+  s.stage_timings = timings_from_json(j.value("stage_timings", json::object()));
+  s.cameras = cameras_from_json(j.value("cameras", json::array()));
+  s.vio = vio_from_json(j.value("vio", json::object()));
 }
 
 }  // namespace emvlio::server

@@ -32,6 +32,12 @@ std::string snapshot_event_json(const std::string& job_id, std::uint64_t version
 std::string job_record_to_json(const JobInfo& info);
 JobInfo job_record_from_json(const std::string& text);
 
+// The parts of a snapshot that snapshot.bin leaves out (stage timings, camera lights, the
+// VIO's status), as JSON for a job worker's messages (worker_protocol.hpp). The reader throws
+// a std::exception on text that is not such an object.
+std::string snapshot_extras_to_json(const odometry::OdometrySnapshot& snapshot);
+void snapshot_extras_from_json(const std::string& text, odometry::OdometrySnapshot& snapshot);
+
 // {"name":..., "version":..., "git":..., "api":...}
 std::string version_json(const std::string& version, const std::string& build);
 

@@ -21,7 +21,7 @@ JobManager::JobManager(JobManagerOptions options, JobStore& store, JobRunner& ru
   fs::create_directories(options_.data_dir + "/jobs");
   for (JobInfo& info : store_.load_all()) {
     auto entry = std::make_shared<Entry>();
-    if (!is_terminal(info.state)) {
+    if (info.state == JobState::kRunning) {
       info.state = JobState::kInterrupted;
       info.error = "the server stopped before the job finished; resubmit it";
       info.finished_unix_ms = unix_ms();
@@ -31,6 +31,9 @@ JobManager::JobManager(JobManagerOptions options, JobStore& store, JobRunner& ru
     push_event(*entry, "state", state_event_json(entry->info));
     jobs_[entry->info.id] = entry;
   }
+  // Jobs that were waiting wait again, oldest first (ids sort by age), whatever the queue cap.
+  for (const auto& [id, entry] : jobs_)
+    if (entry->info.state == JobState::kQueued) queue_.push_back(entry);
 }
 
 JobManager::~JobManager() { shutdown(); }
@@ -53,13 +56,7 @@ void JobManager::shutdown() {
         entry->cancel = true;
       }
     }
-    for (auto& entry : queue_) {
-      entry->info.state = JobState::kInterrupted;
-      entry->info.error = "the server stopped before the job started; resubmit it";
-      entry->info.finished_unix_ms = unix_ms();
-      persist(entry->info);
-      push_event(*entry, "state", state_event_json(entry->info));
-    }
+    // Queued jobs stay queued in the store: the next server runs them.
     queue_.clear();
   }
   queue_cv_.notify_all();

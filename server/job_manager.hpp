@@ -50,8 +50,8 @@ struct JobManagerOptions {
 
 class JobManager {
  public:
-  // Loads the store; jobs it lists as queued or running become interrupted (the previous
-  // server stopped before they finished). Workers start with start().
+  // Loads the store; jobs it lists as running become interrupted (the previous server stopped
+  // during them), queued ones are queued again in their order. Workers start with start().
   JobManager(JobManagerOptions options, JobStore& store, JobRunner& runner, Metrics& metrics);
   ~JobManager();
   JobManager(const JobManager&) = delete;
@@ -59,7 +59,8 @@ class JobManager {
 
   void start();
   // Stops taking jobs, asks running jobs to stop (they end interrupted, their newest
-  // snapshot kept), marks queued ones interrupted, joins the workers. Idempotent.
+  // snapshot kept), leaves queued ones queued for the next server, joins the workers.
+  // Idempotent.
   void shutdown();
   bool stopping() const { return stopping_.load(); }
 

@@ -24,9 +24,18 @@ struct ServerParams {
   std::string config_dir;  // estimator.yaml, rigs/, scenarios/; empty: the built-in default
   std::string web_dir;     // the status page; empty: the built-in default
 
-  int max_concurrent_jobs = 1;  // jobs running at once
+  int max_concurrent_jobs = 1;  // jobs running at once, each in its own worker process
+  // A worker's address-space limit (RLIMIT_AS) [MiB]; 0: none. A job allocating beyond it
+  // fails "out of memory" instead of pushing the machine (and the server) into the OOM killer.
+  // A ci_quad job with cameras maps ~1.3 GiB of address space for ~260 MB resident.
+  int job_memory_limit_mb = 8192;
+  double job_timeout_s = 0.0;     // a job's wall-time limit; 0: none
+  double job_kill_grace_s = 1.0;  // from SIGTERM to SIGKILL when a job is canceled or stopped
   int max_queued_jobs = 8;      // waiting jobs beyond that; more gives 429
-  int http_threads = 8;         // request workers besides the SSE streams
+  int http_threads = 8;         // connection threads started with the server
+  // Connection threads at most (one per open connection, started on demand): slow or idle
+  // clients must outnumber this before other requests wait. SSE streams count too.
+  int max_connection_threads = 256;
   int max_sse_streams = 16;     // open event streams; more gives 503
   double sse_heartbeat_s = 10.0;  // a comment line on an idle stream at this period
   int max_events_per_job = 2000;  // event history kept for Last-Event-ID resume
@@ -60,8 +69,12 @@ struct ServerParams {
     v.field("config_dir", config_dir);
     v.field("web_dir", web_dir);
     v.field("max_concurrent_jobs", max_concurrent_jobs, common::Limits<int>{1, 64});
+    v.field("job_memory_limit_mb", job_memory_limit_mb, common::Limits<int>{0, 1 << 22});
+    v.field("job_timeout_s", job_timeout_s, common::Limits<double>{0.0, 30.0 * 24 * 3600});
+    v.field("job_kill_grace_s", job_kill_grace_s, common::Limits<double>{0.0, 60.0});
     v.field("max_queued_jobs", max_queued_jobs, common::Limits<int>{0, 10000});
     v.field("http_threads", http_threads, common::Limits<int>{2, 256});
+    v.field("max_connection_threads", max_connection_threads, common::Limits<int>{4, 4096});
     v.field("max_sse_streams", max_sse_streams, common::Limits<int>{1, 1024});
     v.field("sse_heartbeat_s", sse_heartbeat_s, common::Limits<double>{0.05, 3600.0});
     v.field("max_events_per_job", max_events_per_job, common::Limits<int>{10, 1000000});
@@ -77,6 +90,8 @@ struct ServerParams {
     v.field("snapshot_period_s", snapshot_period_s, common::Limits<double>{0.0, 3600.0});
     v.field("playback_rate", playback_rate, common::Limits<double>{0.0, 1000.0});
     v.section("render", render);
+    v.require(max_connection_threads >= http_threads + max_sse_streams, "max_connection_threads",
+              "must be at least http_threads + max_sse_streams");
     v.require(default_image_width <= max_image_side_px && default_image_height <= max_image_side_px,
               "default_image_width", "default image size must not exceed max_image_side_px");
   }

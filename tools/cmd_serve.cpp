@@ -18,6 +18,7 @@
 #include "estimator/io/config.hpp"
 #include "server/estimator_job_runner.hpp"
 #include "server/job_exports.hpp"
+#include "server/process_job_runner.hpp"
 #include "server/server_app.hpp"
 #include "server/snapshot_scene.hpp"
 #include "tools/args.hpp"
@@ -56,7 +57,15 @@ server::ServerParams load_server_params(const std::string& config, const std::ve
 server::ServerComponents shipped_components(const server::ServerParams& params, bool quiet) {
   server::ServerComponents c;
   const std::string config_dir = params.config_dir.empty() ? default_config_dir() : params.config_dir;
-  c.runner = std::make_unique<server::EstimatorJobRunner>(config_dir);
+  // Each job in its own process (issue #15): `emvlio worker`, this very binary.
+  server::WorkerProcessOptions worker;
+  worker.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+  worker.config_dir = config_dir;
+  worker.memory_limit_mb = params.job_memory_limit_mb;
+  worker.timeout_s = params.job_timeout_s;
+  worker.kill_grace_s = params.job_kill_grace_s;
+  c.runner = std::make_unique<server::ProcessJobRunner>(
+      worker, std::make_unique<server::EstimatorJobRunner>(config_dir));
   c.render_factory = server::make_snapshot_render_factory(params.render);
   const render::RenderParams render_params = params.render;
   c.write_exports = [render_params](const odometry::OdometrySnapshot& s, const std::string& dir) {

@@ -12,6 +12,7 @@ const std::vector<Subcommand>& subcommands() {
       {"render", "render a map snapshot to PNG or export a mesh", run_render},
       {"bench", "run the benchmarks (map, lio, render, server)", run_bench},
       {"rig", "rig files: import-kalibr (a Kalibr camchain-imucam.yaml as the rig's cameras)", run_rig},
+      {"worker", "run one server job in this process (started by serve)", run_worker},
   };
   return list;
 }

@@ -1,5 +1,5 @@
 # Server tests: pieces without HTTP, then real HTTP on 127.0.0.1 with an ephemeral port.
-emvlio_add_test(server_unit_test SOURCES server_unit_test.cpp
+emvlio_add_test(server_unit_test SOURCES server_unit_test.cpp worker_protocol_test.cpp
   LIBS emvlio_server PkgConfig::HTTPLIB LABELS unit server)
 emvlio_add_test(server_http_test SOURCES http_api_test.cpp bad_input_test.cpp
   LIBS emvlio_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json LABELS server TIMEOUT 120)
@@ -45,3 +45,15 @@ emvlio_add_test(server_hostile_dataset_test SOURCES hostile_dataset_test.cpp
   LABELS server TIMEOUT 600)
 target_compile_definitions(server_hostile_dataset_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
 add_dependencies(server_hostile_dataset_test emvlio)
+
+# Jobs in worker processes (issue #15, deliver 1), against the real `emvlio serve` binary.
+emvlio_add_test(server_worker_process_test SOURCES worker_process_test.cpp
+  LIBS emvlio_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json LABELS server TIMEOUT 600)
+target_compile_definitions(server_worker_process_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(server_worker_process_test emvlio)
+
+# Slow clients (issue #15, finding 2), against the real `emvlio serve` binary.
+emvlio_add_test(server_slow_clients_test SOURCES slow_clients_test.cpp
+  LIBS emvlio_server PkgConfig::HTTPLIB LABELS server TIMEOUT 120)
+target_compile_definitions(server_slow_clients_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(server_slow_clients_test emvlio)

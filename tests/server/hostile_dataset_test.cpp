@@ -21,19 +21,7 @@ namespace fs = std::filesystem;
 const std::string kBin = EMVLIO_BIN;
 const std::string kConfig = std::string(EMVLIO_SOURCE_DIR) + "/config";
 
-int run(const std::string& command, const std::string& log) {
-  const int rc = std::system((command + " > " + log + " 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
-// The first scan file named in lidar/index.csv.
-std::string first_scan_file(const std::string& folder) {
-  std::ifstream in(folder + "/lidar/index.csv");
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') return folder + "/lidar/" + line.substr(line.find(',') + 1);
-  return "";
-}
 
 struct Fixture {
   std::string dir, data;
@@ -45,7 +33,7 @@ Fixture start(const std::string& name, const std::vector<std::string>& copies) {
   Fixture f;
   f.dir = test_dir(name);
   f.data = f.dir + "/datasets";
-  const int rc = run(kBin + " sim --scenario ci_quad --set duration_s=3 --cameras none --rig " + kConfig +
+  const int rc = run_command(kBin + " sim --scenario ci_quad --set duration_s=3 --cameras none --rig " + kConfig +
                          "/rigs/ncd_multi.yaml --out " + f.data + "/good",
                      f.dir + "/sim.log");
   EXPECT_EQ(rc, 0);

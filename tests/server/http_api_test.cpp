@@ -231,10 +231,10 @@ TEST(ServerHttp, FullQueueGives429AndFailureKeepsServing) {
   app->stop();
 }
 
-TEST(ServerHttp, RestartKeepsCompletedAndInterruptsRunning) {
+TEST(ServerHttp, RestartKeepsCompletedAndQueuedJobsAndInterruptsRunning) {
   const std::string dir = test_dir("restart");
   const ServerParams params = test_params(dir);
-  std::string done, cut;
+  std::string done, cut, waiting;
   std::string png_before;
   {
     auto runner = std::make_unique<FakeRunner>();
@@ -247,6 +247,8 @@ TEST(ServerHttp, RestartKeepsCompletedAndInterruptsRunning) {
     fake->hold = true;
     cut = submit(cli);
     ASSERT_TRUE(wait_state(cli, cut, "running"));
+    waiting = submit(cli);  // queued behind the held one (one job at a time)
+    EXPECT_EQ(state_of(cli.Get(("/api/jobs/" + waiting).c_str())->body), "queued");
     app->stop();
   }
   auto app = start_server(params, std::make_unique<FakeRunner>());
@@ -258,6 +260,7 @@ TEST(ServerHttp, RestartKeepsCompletedAndInterruptsRunning) {
   EXPECT_EQ(tum->status, 200);
   EXPECT_EQ(cli.Get(("/api/jobs/" + done + "/snapshot.png").c_str())->body, png_before);
   EXPECT_EQ(state_of(cli.Get(("/api/jobs/" + cut).c_str())->body), "interrupted");
+  EXPECT_TRUE(wait_state(cli, waiting, "completed"));  // a queued job survives a restart as queued
   auto again = cli.Post(("/api/jobs/" + cut + "/resubmit").c_str(), "", "application/json");
   ASSERT_EQ(again->status, 202);
   const std::string id = id_of(again->body);

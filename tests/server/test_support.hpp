@@ -8,9 +8,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <memory>
 #include <regex>
+#include <sys/wait.h>
 #include <string>
 #include <thread>
 #include <vector>
@@ -83,6 +86,21 @@ inline RenderFactory fake_render_factory() {
       return fake_png(r.width, r.height);
     });
   };
+}
+
+// A shell command with its output in `log`; its exit code (-1 when it did not exit).
+inline int run_command(const std::string& command, const std::string& log) {
+  const int rc = std::system((command + " > " + log + " 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// The first scan file named in a sequence folder's lidar/index.csv.
+inline std::string first_scan_file(const std::string& folder) {
+  std::ifstream in(folder + "/lidar/index.csv");
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') return folder + "/lidar/" + line.substr(line.find(',') + 1);
+  return "";
 }
 
 inline std::string test_dir(const std::string& name) {

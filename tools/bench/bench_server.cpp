@@ -1,7 +1,8 @@
-// emvlio bench server: a bounded loopback load check. The same estimator job runs twice in one
-// process-local server, first alone, then under 200 status requests/s plus 5 snapshot
-// requests/s (open-loop pacing, keep-alive clients); reports the status latency percentiles
-// and the job's real-time factor with and without load, side by side.
+// emvlio bench server: a bounded loopback load check. The same estimator job (quad_medium
+// without cameras: ~20 s of wall time) runs twice in a server built as `emvlio serve` builds
+// it (each job in an `emvlio worker` process), first alone, then under 200 status requests/s
+// plus 5 snapshot requests/s (open-loop pacing, keep-alive clients); reports the status
+// latency percentiles and the job's real-time factor with and without load, side by side.
 #include <Eigen/Core>  // before httplib: <resolv.h> defines _res, which Eigen's headers use
 #include <httplib.h>
 
@@ -15,6 +16,7 @@
 
 #include "server/estimator_job_runner.hpp"
 #include "server/job_exports.hpp"
+#include "server/process_job_runner.hpp"
 #include "server/server_app.hpp"
 #include "server/snapshot_scene.hpp"
 #include "tools/args.hpp"
@@ -69,8 +71,9 @@ struct JobRun {
   LoadStats status, snapshot;
 };
 
-JobRun run_job(server::ServerApp& app, const std::string& scenario, double status_rps, double snapshot_rps) {
-  const auto job = app.submit_json(R"({"input": {"scenario": ")" + scenario + R"("}, "cameras": "none"})");
+JobRun run_job(server::ServerApp& app, const std::string& scenario, const std::string& cameras,
+             double status_rps, double snapshot_rps) {
+  const auto job = app.submit_json(R"({"input": {"scenario": ")" + scenario + R"("}, "cameras": ")" + cameras + R"("})");
   JobRun out;
   std::atomic<bool> stop{false};
   std::vector<std::thread> threads;
@@ -118,17 +121,19 @@ void print_row(const char* name, const JobRun& r, double seconds) {
 }  // namespace
 
 int run_bench_server(const Args& args) {
-  std::string scenario = "ci_quad";
+  std::string scenario = "quad_medium", cameras = "none";
   double status_rps = 200.0, snapshot_rps = 5.0;
   int rounds = 1;
   ArgParser p("bench server", "Loopback load check: the same job alone and under status + snapshot load.");
   p.option("--scenario", scenario, "simulator scenario of the job", "NAME")
+      .option("--cameras", cameras, "the job's cameras: none or all", "none|all")
       .option("--status-rps", status_rps, "GET /api/jobs/{id} per second during the job")
       .option("--snapshot-rps", snapshot_rps, "GET snapshot.png per second during the job")
       .option("--rounds", rounds, "alternating (alone, loaded) pairs");
   if (!p.parse(args)) return 0;
   if (rounds < 1 || rounds > 10 || status_rps < 0 || status_rps > 2000 || snapshot_rps < 0 || snapshot_rps > 50)
     throw UsageError("--rounds in [1, 10], --status-rps in [0, 2000], --snapshot-rps in [0, 50]");
+  if (cameras != "none" && cameras != "all") throw UsageError("--cameras must be none or all");
 
   const std::string data = (std::filesystem::temp_directory_path() / "emvlio-bench-server").string();
   std::filesystem::remove_all(data);
@@ -136,7 +141,12 @@ int run_bench_server(const Args& args) {
   params.port = 0;
   params.data_dir = data;
   server::ServerComponents c;
-  c.runner = std::make_unique<server::EstimatorJobRunner>(default_config_dir());
+  server::WorkerProcessOptions worker;  // as `emvlio serve`: each job in a worker process
+  worker.executable = std::filesystem::read_symlink("/proc/self/exe").string();
+  worker.config_dir = default_config_dir();
+  worker.memory_limit_mb = params.job_memory_limit_mb;
+  c.runner = std::make_unique<server::ProcessJobRunner>(
+      worker, std::make_unique<server::EstimatorJobRunner>(default_config_dir()));
   c.render_factory = server::make_snapshot_render_factory(params.render);
   c.write_exports = server::write_trajectory_exports;
   c.default_config_dir = default_config_dir();
@@ -144,8 +154,9 @@ int run_bench_server(const Args& args) {
   server::ServerApp app(params, std::move(c));
   app.start_background();
 
-  std::printf("emvlio bench server: scenario %s, load %.0f status/s + %.0f snapshot/s, %d round(s)\n",
-              scenario.c_str(), status_rps, snapshot_rps, rounds);
+  std::printf("emvlio bench server: scenario %s (cameras %s) in worker processes, load %.0f status/s + "
+              "%.0f snapshot/s, %d round(s)\n",
+              scenario.c_str(), cameras.c_str(), status_rps, snapshot_rps, rounds);
   std::printf("%-9s %-10s %8s %8s %9s %7s %7s %7s %9s %7s %7s %6s\n", "run", "state", "rtf", "wall_s",
               "status_n", "p50_ms", "p99_ms", "max_ms", "snap_n", "p50_ms", "p99_ms", "errors");
   std::vector<double> alone_rtf, loaded_rtf, p99;
@@ -153,11 +164,11 @@ int run_bench_server(const Args& args) {
     // Alternate the order so neither run always goes first (warm caches, neighbours' load).
     JobRun alone, loaded;
     if (i % 2 == 0) {
-      alone = run_job(app, scenario, 0, 0);
-      loaded = run_job(app, scenario, status_rps, snapshot_rps);
+      alone = run_job(app, scenario, cameras, 0, 0);
+      loaded = run_job(app, scenario, cameras, status_rps, snapshot_rps);
     } else {
-      loaded = run_job(app, scenario, status_rps, snapshot_rps);
-      alone = run_job(app, scenario, 0, 0);
+      loaded = run_job(app, scenario, cameras, status_rps, snapshot_rps);
+      alone = run_job(app, scenario, cameras, 0, 0);
     }
     print_row("alone", alone, 0);
     print_row("loaded", loaded, 0);

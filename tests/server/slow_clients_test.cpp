@@ -1,0 +1,62 @@
+// Slow clients (issue #15, finding 2) against the real `emvlio serve` binary: 64 connections
+// that send a request head one line a second hold their connections, and /livez still answers
+// at once (with the old fixed pool of 24 threads it timed out for as long as they stayed).
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
+#include <atomic>
+
+#include "tests/server/server_process.hpp"
+
+namespace emvlio::server {
+namespace {
+
+using testing::ServerProcess;
+using testing::test_dir;
+
+const std::string kBin = EMVLIO_BIN;
+
+int connect_to(int port) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd >= 0 && connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+int port_of(const std::string& url) { return std::stoi(url.substr(url.rfind(':') + 1)); }
+
+TEST(SlowClients, SixtyFourSlowlorisConnectionsDoNotStarveLivez) {
+  const std::string dir = test_dir("slow_clients");
+  ServerProcess server(kBin, dir, dir, {});
+  const int port = port_of(server.url());
+  std::vector<int> slow;
+  for (int i = 0; i < 64; ++i) {
+    const int fd = connect_to(port);
+    ASSERT_GE(fd, 0);
+    const std::string head = "GET /livez HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+    ASSERT_EQ(send(fd, head.data(), head.size(), MSG_NOSIGNAL), static_cast<ssize_t>(head.size()));
+    slow.push_back(fd);
+  }
+  httplib::Client cli(server.url());
+  cli.set_connection_timeout(2, 0);
+  cli.set_read_timeout(2, 0);
+  int answered = 0;
+  for (int round = 0; round < 6; ++round) {
+    for (int fd : slow) send(fd, "X-Slow: 1\r\n", 11, MSG_NOSIGNAL);  // still sending, never done
+    const auto r = cli.Get("/livez");
+    if (r && r->status == 200) ++answered;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  }
+  EXPECT_EQ(answered, 6) << "/livez must answer while slow clients hold 64 connections";
+  for (int fd : slow) close(fd);
+}
+
+}  // namespace
+}  // namespace emvlio::server
