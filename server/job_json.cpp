@@ -40,7 +40,11 @@ const std::string& require_string(const json& j, const std::string& field) {
 void parse_input(const json& j, JobSpec& spec) {
   if (!j.is_object()) bad("input", "must be an object with one of scenario, folder, bag");
   if (j.size() != 1) bad("input", "must have exactly one of scenario, folder, bag");
-  const auto& [key, value] = *j.items().begin();
+  // Not `*j.items().begin()`: that binds to a proxy inside a temporary iterator, dead at the
+  // end of the statement (AddressSanitizer: stack-use-after-scope, found by fuzz_job_request).
+  const auto first = j.begin();
+  const std::string key = first.key();
+  const json& value = first.value();
   if (key == "scenario") spec.input_kind = InputKind::kScenario;
   else if (key == "folder") spec.input_kind = InputKind::kFolder;
   else if (key == "bag") spec.input_kind = InputKind::kBag;

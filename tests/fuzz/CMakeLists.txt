@@ -28,3 +28,18 @@ foreach(target fuzz_point_cloud fuzz_pointcloud2 fuzz_bag fuzz_config fuzz_folde
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,${_sanitizers} -fno-sanitize-recover=undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,${_sanitizers})
 endforeach()
+
+# The server's parsers (job requests, Host/Origin guards, worker frames): their own small core.
+set(_srv ${PROJECT_SOURCE_DIR}/server)
+add_library(emvlio_server_fuzzcore STATIC
+  ${_srv}/job.cpp ${_srv}/job_json.cpp ${_srv}/snapshot_file.cpp ${_srv}/worker_protocol.cpp
+  ${_srv}/http_guards.cpp ${_srv}/server_params.cpp)
+target_include_directories(emvlio_server_fuzzcore PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(emvlio_server_fuzzcore PUBLIC emvlio_common Eigen3::Eigen
+  PRIVATE emvlio_warnings nlohmann_json::nlohmann_json)
+target_compile_options(emvlio_server_fuzzcore PRIVATE -fsanitize=fuzzer-no-link,${_sanitizers}
+  -fno-sanitize-recover=undefined)
+add_executable(fuzz_job_request fuzz_job_request.cpp)
+target_link_libraries(fuzz_job_request PRIVATE emvlio_server_fuzzcore emvlio_warnings)
+target_compile_options(fuzz_job_request PRIVATE -fsanitize=fuzzer,${_sanitizers} -fno-sanitize-recover=undefined)
+target_link_options(fuzz_job_request PRIVATE -fsanitize=fuzzer,${_sanitizers})
