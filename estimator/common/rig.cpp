@@ -1,5 +1,6 @@
 #include "estimator/common/rig.hpp"
 
+#include <algorithm>
 #include <set>
 
 namespace emvlio::common {
@@ -20,6 +21,14 @@ std::vector<double> LidarParams::ring_elevations_rad() const {
   const double step = rings > 1 ? (vertical_fov_max_rad - vertical_fov_min_rad) / (rings - 1) : 0.0;
   for (int r = 0; r < rings; ++r) out[static_cast<std::size_t>(r)] = vertical_fov_min_rad + r * step;
   return out;
+}
+
+int LidarParams::nearest_ring(const std::vector<double>& elevations_rad, double elevation_rad) {
+  const auto it = std::lower_bound(elevations_rad.begin(), elevations_rad.end(), elevation_rad);
+  if (it == elevations_rad.begin()) return 0;
+  if (it == elevations_rad.end()) return static_cast<int>(elevations_rad.size()) - 1;
+  const auto lo = it - 1;
+  return static_cast<int>((elevation_rad - *lo < *it - elevation_rad ? lo : it) - elevations_rad.begin());
 }
 
 bool RigParams::cameras_have_unique_ids() const {

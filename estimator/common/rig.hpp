@@ -102,6 +102,8 @@ struct LidarParams {
 
   // Elevation of each ring, lowest first (the explicit list or the even spread).
   std::vector<double> ring_elevations_rad() const;
+  // The ring whose elevation (in `elevations_rad`, ascending) is nearest to `elevation_rad`.
+  static int nearest_ring(const std::vector<double>& elevations_rad, double elevation_rad);
 };
 
 struct ImuParams {

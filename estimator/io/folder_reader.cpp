@@ -13,6 +13,7 @@
 #include "estimator/io/image_codec.hpp"
 #include "estimator/io/point_cloud_io.hpp"
 #include "estimator/io/point_fields.hpp"
+#include "estimator/io/point_times.hpp"
 #include "estimator/io/sequence_open.hpp"
 
 namespace emvlio::io {
@@ -178,12 +179,21 @@ class FolderSource : public SequenceSource {
 
   Measurement load_scan(const Stream& s, const fs::path& file) {
     PointCloudData cloud = read_pcd(file.string());
-    if (!cloud.has_time || !cloud.has_ring)
-      throw std::runtime_error(file.string() + ": a sequence scan needs fields t and ring");
+    const auto& lidar = rig_.lidar;
+    // A missing field is derived only where the rig says the sensor has none (issue #16).
+    if ((!cloud.has_time && !lidar.field_time.empty()) || (!cloud.has_ring && !lidar.field_ring.empty()))
+      throw std::runtime_error(file.string() + ": a sequence scan needs fields t and ring (or a rig "
+                               "with lidar.field_time / field_ring \"\" to derive them)");
     if (cloud.dropped_non_finite > 0) stats_.dropped["non_finite_points"] += cloud.dropped_non_finite;
     common::LidarScan scan;
     scan.stamp = s.stamp();
     scan.points = std::move(cloud.points);
+    if (!cloud.has_ring) assign_rings_from_elevation(scan.points, lidar);
+    try {
+      if (!cloud.has_time) assign_times_from_azimuth(scan.points, lidar.rate_hz);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(file.string() + ": " + e.what());
+    }
     ++stats_.lidar_scans;
     return scan;
   }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "estimator/io/point_fields.hpp"
+#include "estimator/io/point_times.hpp"
 
 namespace emvlio::io {
 
@@ -108,6 +109,10 @@ PointCloud2Decoded decode_pointcloud2(const ros::PointCloud2& m, const common::L
                           nullptr, counts);
   out.zero_range = counts.zero_range;
   out.non_finite = counts.non_finite;
+  // A rig that names no ring or time field has clouds without them (issue #16): rings from
+  // the beam table, times from azimuth (point_times.hpp), so the scan is still deskewed.
+  if (lidar.field_ring.empty()) assign_rings_from_elevation(out.scan.points, lidar);
+  if (lidar.field_time.empty()) assign_times_from_azimuth(out.scan.points, lidar.rate_hz);
   return out;
 }
 

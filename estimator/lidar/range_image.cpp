@@ -97,12 +97,7 @@ int RangeImage::row_of(const common::LidarPoint& p, bool ring_zero_is_top) const
   if (use_ring_field_ && p.ring < rows_) return ring_zero_is_top ? rows_ - 1 - p.ring : p.ring;
   // No usable ring field: the nearest rig elevation.
   const double elevation = std::atan2(double(p.z), std::hypot(double(p.x), double(p.y)));
-  const auto it = std::lower_bound(elevations_.begin(), elevations_.end(), elevation);
-  if (it == elevations_.begin()) return 0;
-  if (it == elevations_.end()) return rows_ - 1;
-  const auto lo = it - 1;
-  return static_cast<int>((elevation - *lo < *it - elevation) ? lo - elevations_.begin()
-                                                               : it - elevations_.begin());
+  return common::LidarParams::nearest_ring(elevations_, elevation);
 }
 
 void RangeImage::project(const std::vector<common::LidarPoint>& points) {

@@ -26,3 +26,11 @@ emvlio_add_test(emvlio_vio_slow_tests
   LIBS emvlio_runner emvlio_sim
   LABELS slow
   TIMEOUT 3600)
+# Scans without ring and time fields (issue #16): derived, through emvlio sim and run.
+emvlio_add_test(emvlio_point_times_run_tests
+  SOURCES point_times_run_test.cpp
+  LIBS emvlio_io
+  LABELS integration
+  TIMEOUT 600)
+target_compile_definitions(emvlio_point_times_run_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
+add_dependencies(emvlio_point_times_run_tests emvlio)

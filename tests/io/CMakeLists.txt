@@ -5,7 +5,7 @@ emvlio_add_test(emvlio_io_trajectory_tests
   SOURCES trajectory_io_test.cpp linkage_test.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_point_cloud_tests
-  SOURCES point_cloud_io_test.cpp size_caps_test.cpp
+  SOURCES point_cloud_io_test.cpp size_caps_test.cpp point_times_test.cpp
   LIBS emvlio_io opencv_imgcodecs opencv_core)
 emvlio_add_test(emvlio_io_sequence_tests
   SOURCES sequence_roundtrip_test.cpp
