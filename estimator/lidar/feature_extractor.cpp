@@ -14,11 +14,13 @@ void FeatureExtractor::gather(const RangeImage& image, const NoiseRemoval& kept)
   column_.clear();
   ring_begin_.clear();
   ring_end_.clear();
+  point_of_pixel_.assign(static_cast<std::size_t>(image.rows()) * static_cast<std::size_t>(image.cols()), -1);
   for (int r = 0; r < image.rows(); ++r) {
     ring_begin_.push_back(points_.size());
     for (int c = 0; c < image.cols(); ++c) {
       const int px = image.pixel(r, c);
       if (!image.valid(px) || !kept.kept(px)) continue;
+      point_of_pixel_[static_cast<std::size_t>(px)] = static_cast<std::int32_t>(points_.size());
       points_.push_back(image.point(px));
       range_.push_back(image.range(px));
       column_.push_back(c);
@@ -135,8 +137,28 @@ void FeatureExtractor::extract(const RangeImage& image, const NoiseRemoval& kept
     for (std::size_t i = 0; i < points_.size(); ++i)
       (label_[i] == 1 ? edges_raw_ : planar_raw_).push_back(R * points_[i] + t);
   }
+  keep_displaced(image, R, t);
   voxel_.apply(edges_raw_, static_cast<float>(params_.edge_leaf_m), out.edges);
   downsample_planar(out);
+}
+
+// A point that lost its pixel to a nearer one is kept for matching (issue #16: KITTI's
+// HDL-64E in a 2048-column image loses 8 % of its points so) when its pixel's point is kept and
+// planar and the two ranges agree within displaced_max_range_ratio: then both lie on one
+// surface. Behind an edge or across a depth jump it is dropped, as before.
+void FeatureExtractor::keep_displaced(const RangeImage& image, const Eigen::Matrix3f& R,
+                                      const Eigen::Vector3f& t) {
+  displaced_kept_ = 0;
+  if (params_.displaced_max_range_ratio <= 0.0) return;
+  const bool all_planar = params_.mode == FeatureMode::kAllPlanar;
+  for (const auto& d : image.displaced()) {
+    const std::int32_t i = point_of_pixel_[static_cast<std::size_t>(d.pixel)];
+    if (i < 0 || (!all_planar && label_[static_cast<std::size_t>(i)] == 1)) continue;
+    const float winner = range_[static_cast<std::size_t>(i)];
+    if (std::abs(d.range - winner) > params_.displaced_max_range_ratio * winner) continue;
+    planar_raw_.push_back(R * d.xyz + t);
+    ++displaced_kept_;
+  }
 }
 
 // The planar leaf, halved while the scene is too sparse for it (FeatureParams).

@@ -46,6 +46,10 @@ class FeatureExtractor {
   std::size_t planar_candidates() const { return planar_raw_.size(); }
   // The planar voxel leaf the last extract() used (planar_leaf_m, or a halving of it).
   double planar_leaf_used() const { return planar_leaf_used_; }
+  // Displaced points (RangeImage::displaced) the last extract() added to the planar candidates:
+  // the last displaced_kept() of planar_candidate_points().
+  std::size_t displaced_kept() const { return displaced_kept_; }
+  const PointVector& planar_candidate_points() const { return planar_raw_; }
 
  private:
   void gather(const RangeImage& image, const NoiseRemoval& kept);
@@ -55,12 +59,14 @@ class FeatureExtractor {
   void select_in_ring(std::size_t begin, std::size_t end);
   void mark_neighbours(std::size_t i);
   void downsample_planar(FeatureCloud& out);
+  void keep_displaced(const RangeImage& image, const Eigen::Matrix3f& R, const Eigen::Vector3f& t);
 
   FeatureParams params_;
   // The kept pixels ring by ring (columns ascending), with per-ring [begin, end).
   PointVector points_;
   std::vector<float> range_;
   std::vector<int> column_;
+  std::vector<std::int32_t> point_of_pixel_;  // index into points_, -1: not kept
   std::vector<std::size_t> ring_begin_, ring_end_;
   std::vector<float> curvature_;
   std::vector<unsigned char> picked_;
@@ -69,6 +75,7 @@ class FeatureExtractor {
   PointVector edges_raw_, planar_raw_;
   VoxelFilter voxel_;
   double planar_leaf_used_ = 0.0;
+  std::size_t displaced_kept_ = 0;
 };
 
 }  // namespace emvlio::lidar

@@ -84,6 +84,10 @@ struct FeatureParams {
   // max_planar_leaf_halvings times (0 disables).
   int min_feature_points = 1500;
   int max_planar_leaf_halvings = 2;
+  // A point displaced from its range-image pixel by a nearer one (RangeImage::displaced) joins
+  // the planar cloud when the pixel's point is planar and within this fraction of its range:
+  // the same surface, seen at a finer azimuth than the image has columns (0: never).
+  double displaced_max_range_ratio = 0.02;
 
   template <class V>
   void visit(V& v) {
@@ -99,6 +103,7 @@ struct FeatureParams {
     v.field("planar_leaf_m", planar_leaf_m, common::Limits<double>{0.0, 10.0});
     v.field("min_feature_points", min_feature_points, common::Limits<int>{0, 10000000});
     v.field("max_planar_leaf_halvings", max_planar_leaf_halvings, common::Limits<int>{0, 8});
+    v.field("displaced_max_range_ratio", displaced_max_range_ratio, common::Limits<double>{0.0, 1.0});
   }
 };
 

@@ -103,6 +103,7 @@ int RangeImage::row_of(const common::LidarPoint& p, bool ring_zero_is_top) const
 void RangeImage::project(const std::vector<common::LidarPoint>& points) {
   std::fill(range_.begin(), range_.end(), 0.f);
   std::fill(index_.begin(), index_.end(), -1);
+  displaced_.clear();
   valid_count_ = collisions_ = out_of_range_ = 0;
   if (rows_ == 0) return;
   // A scan without ring fields (all zero) is binned by elevation.
@@ -120,7 +121,11 @@ void RangeImage::project(const std::vector<common::LidarPoint>& points) {
     const auto u = static_cast<std::size_t>(px);
     if (index_[u] >= 0) {
       ++collisions_;
-      if (range_[u] <= r) continue;  // the nearer point wins; ties keep the earlier one
+      if (range_[u] <= r) {  // the nearer point wins; ties keep the earlier one
+        displaced_.push_back({px, Eigen::Vector3f(p.x, p.y, p.z), r});
+        continue;
+      }
+      displaced_.push_back({px, xyz_[u], range_[u]});
     } else {
       ++valid_count_;
     }

@@ -3,7 +3,9 @@
 // The row of a point is its ring field (flipped per scan when ring 0 is the top beam, as on
 // Ouster sensors), or the nearest rig elevation when the ring field is out of range or absent
 // (all zero). Each pixel
-// keeps its nearest point. Buffers are sized once per rig and reused for every scan.
+// keeps its nearest point; the others that fell on a taken pixel (an unorganized cloud denser
+// than the image, issue #16) are listed as displaced, so feature extraction can keep them.
+// Buffers are sized once per rig and reused for every scan.
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +44,13 @@ class RangeImage {
   std::size_t valid_pixels() const { return valid_count_; }
   // Points that fell on an occupied pixel and lost to a nearer one.
   std::size_t collisions() const { return collisions_; }
+  // A point that lost its pixel to a nearer one: the pixel, the point and its range.
+  struct Displaced {
+    int pixel = 0;
+    Eigen::Vector3f xyz = Eigen::Vector3f::Zero();
+    float range = 0.f;
+  };
+  const std::vector<Displaced>& displaced() const { return displaced_; }
   // Points skipped for their range or a non-finite coordinate.
   std::size_t out_of_range() const { return out_of_range_; }
 
@@ -60,6 +69,7 @@ class RangeImage {
   std::vector<float> range_;
   std::vector<std::int32_t> index_;
   std::vector<Eigen::Vector3f> xyz_;
+  std::vector<Displaced> displaced_;
   bool use_ring_field_ = true;
   std::size_t valid_count_ = 0;
   std::size_t collisions_ = 0;

@@ -3,5 +3,5 @@ emvlio_add_test(emvlio_lidar_tests
   LIBS emvlio_lidar)
 # The real OS0-128 frame needs the io reader and writes PNG pictures for docs/NOISE_REMOVAL.md.
 emvlio_add_test(emvlio_lidar_real_tests
-  SOURCES real_frame_test.cpp
+  SOURCES real_frame_test.cpp displaced_points_test.cpp
   LIBS emvlio_lidar emvlio_io PNG::PNG)
