@@ -1,6 +1,8 @@
 #include "estimator/io/config.hpp"
 
 #include <charconv>
+#include <cstdio>
+#include <cstdlib>
 
 #include <yaml-cpp/yaml.h>
 
@@ -77,12 +79,19 @@ void YamlWriter::field(std::string_view key, const Eigen::Isometry3d& v) {
   impl_->node[std::string(key)] = rows;
 }
 
-void YamlWriter::write_degrees(std::string_view key, double rad) {
-  field(key, rad * 180.0 / kPi);
+// Degrees rounded to 15 significant digits: a file's "-30.67" reads as radians and writes back
+// as -30.67, not as the last-bit neighbour the two conversions leave (which would then drift
+// on every round trip); 1e-15 of a degree is far below any angle a rig knows.
+static double rounded_degrees(double rad) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.15g", rad * 180.0 / kPi);
+  return std::strtod(text, nullptr);
 }
+
+void YamlWriter::write_degrees(std::string_view key, double rad) { field(key, rounded_degrees(rad)); }
 void YamlWriter::write_degrees(std::string_view key, const std::vector<double>& rad) {
   std::vector<double> deg;
-  for (double r : rad) deg.push_back(r * 180.0 / kPi);
+  for (double r : rad) deg.push_back(rounded_degrees(r));
   field(key, deg);
 }
 

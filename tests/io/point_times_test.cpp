@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -113,6 +114,26 @@ TEST(PointTimes, CounterClockwiseRingByRingWithBeamOffsets) {
   // each ring's offset from the median ring's (at most 0.06 rad here: 0.95 ms), and no point
   // wrapped to the scan's end (that would be ~100 ms).
   EXPECT_LT(quantile(e, 1.0), 0.96);
+}
+
+// Every shipped rig (the real-sensor presets of issue #16 among them) bins a point at each of
+// its rings' elevations, a quarter of the way to the next ring, back into that ring: tables
+// ascending, one angle per ring, no two rings closer than the binning can tell.
+TEST(PointTimes, ShippedRigsBinEachRingsElevationIntoThatRing) {
+  int rigs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(EMVLIO_SOURCE_DIR) + "/config/rigs")) {
+    const common::LidarParams lidar = load_params_file<common::RigParams>(e.path().string()).lidar;
+    const std::vector<double> table = lidar.ring_elevations_rad();
+    ASSERT_EQ(static_cast<int>(table.size()), lidar.rings) << e.path();
+    EXPECT_TRUE(std::is_sorted(table.begin(), table.end())) << e.path();
+    for (int r = 0; r < lidar.rings; ++r) {
+      const auto k = static_cast<std::size_t>(r);
+      const double up = r + 1 < lidar.rings ? 0.25 * (table[k + 1] - table[k]) : 0.0;
+      EXPECT_EQ(common::LidarParams::nearest_ring(table, table[k] + up), r) << e.path() << " ring " << r;
+    }
+    ++rigs;
+  }
+  EXPECT_GE(rigs, 15);
 }
 
 }  // namespace

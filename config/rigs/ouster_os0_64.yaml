@@ -1,0 +1,19 @@
+# An Ouster OS0-64 as a LiDAR-only rig preset (issue #16): the OS0 (90 deg vertical field of view, up to 50 m), 64 beams spread
+# uniformly over +-45 deg (Ouster's uniform beam spacing), 1024 columns at 10 Hz, 0.3-50 m.
+# Each unit's exact beam_altitude_angles are in its sensor metadata JSON: paste them, lowest
+# first, as lidar.vertical_angles_deg (a ring-less cloud is binned by them). Fields as the
+# ouster-ros driver writes them. Add your imu: and cameras: sections and T_imu_lidar.
+name: ouster_os0_64
+lidar:
+  rings: 64
+  columns: 1024
+  rate_hz: 10.0
+  vertical_fov_min_deg: -45
+  vertical_fov_max_deg: 45
+  min_range_m: 0.3
+  max_range_m: 50
+  topic: /os_cloud_node/points
+  field_time: t
+  time_field_scale_to_ns: 1.0
+  field_ring: ring
+  field_intensity: intensity
