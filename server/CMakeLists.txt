@@ -11,5 +11,5 @@ emvlio_add_library(emvlio_server
 
 # The shipped job runner: the estimator on scenarios (simulator), folders and bags.
 emvlio_add_library(emvlio_server_estimator
-  SOURCES estimator_job_runner.cpp job_worker.cpp
+  SOURCES estimator_job_runner.cpp job_worker.cpp worker_sandbox.cpp
   PUBLIC emvlio_server emvlio_runner emvlio_sim)

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdint>
 #include <new>
 #include <system_error>
@@ -12,6 +13,7 @@
 #include "server/estimator_job_runner.hpp"
 #include "server/job_json.hpp"
 #include "server/worker_protocol.hpp"
+#include "server/worker_sandbox.hpp"
 
 namespace emvlio::server {
 
@@ -57,10 +59,23 @@ std::string out_of_memory_message() {
                     : "out of memory (the job's memory limit, job_memory_limit_mb, is " + std::to_string(limit) + " MB)";
 }
 
+// What a job may read: its inputs, the config, the system's libraries and the kernel's
+// self-description (thread and CPU counts); what it may write: its own directory.
+SandboxResult confine(const JobWorkerArgs& args) {
+  std::vector<std::string> read_only = args.dataset_roots;
+  read_only.insert(read_only.end(), {args.config_dir, "/usr", "/lib", "/lib64", "/proc", "/sys", "/dev/urandom"});
+  return confine_worker(read_only, {args.job_dir, "/dev/null"});
+}
+
 }  // namespace
 
 int run_job_worker(const JobWorkerArgs& args, std::atomic<bool>& stop) {
   ProgressPipe pipe(args.progress_fd, stop);
+  if (args.sandbox) {
+    const SandboxResult sandbox = confine(args);
+    std::fprintf(stderr, "emvlio worker: %s%s\n", sandbox.confined ? "confined: " : "not confined: ",
+                 sandbox.note.c_str());
+  }
   try {
     const JobInfo info = job_record_from_json(io::read_file(args.job_dir + "/job.json"));
     JobContext ctx;

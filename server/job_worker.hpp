@@ -15,6 +15,9 @@ struct JobWorkerArgs {
   double playback_rate = 0.0;
   double snapshot_period_s = 0.5;
   std::vector<std::string> dataset_roots;
+  // Landlock (worker_sandbox.hpp): reads beneath the roots, the config and the system only,
+  // writes beneath the job directory only.
+  bool sandbox = true;
 };
 
 // Exit codes of a worker, as ProcessJobRunner reads them.

@@ -57,3 +57,7 @@ emvlio_add_test(server_slow_clients_test SOURCES slow_clients_test.cpp
   LIBS emvlio_server PkgConfig::HTTPLIB LABELS server TIMEOUT 120)
 target_compile_definitions(server_slow_clients_test PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
 add_dependencies(server_slow_clients_test emvlio)
+
+# The worker's Landlock sandbox (issue #15, deliver 4), in a forked child process.
+emvlio_add_test(server_worker_sandbox_test SOURCES worker_sandbox_test.cpp
+  LIBS emvlio_server_estimator LABELS unit server)

@@ -203,6 +203,36 @@ TEST(WorkerProcess, SigtermEndsTheWorkersWithinTwoSecondsAndQueuedJobsSurvive) {
   EXPECT_EQ(job(cli, queued)["state"], "completed");
 }
 
+// A scan file swapped for a symlink out of the roots after the job's start-time walk: the
+// kernel (Landlock) refuses the open and the job fails naming the file. The target is a valid
+// scan, so without the sandbox the job would read it and complete.
+TEST(WorkerProcess, AFileSwappedForASymlinkOutOfTheRootsDuringTheJobIsNotRead) {
+  const std::string dir = test_dir("worker_swap");
+  const std::string data = make_folder(dir);
+  fs::copy_file(first_scan_file(data + "/good"), dir + "/outside.pcd");
+  ServerProcess server(kBin, dir, data, {"playback_rate=1"});
+  httplib::Client cli(server.url());
+  const std::string id = submit(cli, "good");
+  ASSERT_GT(running_worker(cli, server, id), 0);  // started: the walk found nothing wrong
+  std::string last;
+  {
+    std::ifstream index(data + "/good/lidar/index.csv");
+    for (std::string line; std::getline(index, line);)
+      if (!line.empty() && line[0] != '#') last = data + "/good/lidar/" + line.substr(line.find(',') + 1);
+  }
+  ASSERT_FALSE(last.empty());
+  fs::remove(last);
+  fs::create_symlink(dir + "/outside.pcd", last);
+  ASSERT_TRUE(wait_for(cli, "/api/jobs/" + id, ended, 20.0));
+  const auto j = job(cli, id);
+  const std::string log = testing::slurp(dir + "/data/jobs/" + id + "/worker.log");
+  if (log.find("not confined") != std::string::npos) GTEST_SKIP() << "no Landlock here: " << log;
+  EXPECT_EQ(j["state"], "failed") << j.dump();
+  const std::string error = j["error"].get<std::string>();
+  EXPECT_NE(error.find(fs::path(last).filename().string() + ": cannot open"), std::string::npos) << error;
+  expect_serving(cli);
+}
+
 // The worker runs exactly what `emvlio run` runs: the same trajectory, byte for byte.
 TEST(WorkerProcess, AJobInAWorkerGivesTheTrajectoryOfEmvlioRun) {
   const std::string dir = test_dir("worker_parity");
