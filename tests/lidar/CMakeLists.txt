@@ -5,3 +5,7 @@ emvlio_add_test(emvlio_lidar_tests
 emvlio_add_test(emvlio_lidar_real_tests
   SOURCES real_frame_test.cpp displaced_points_test.cpp
   LIBS emvlio_lidar emvlio_io PNG::PNG)
+# Noise removal judged by an independent ground and facade fit on the real frame (issue #16).
+emvlio_add_test(emvlio_lidar_structure_tests
+  SOURCES noise_structure_test.cpp
+  LIBS emvlio_lidar emvlio_io)
