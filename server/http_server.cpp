@@ -1,3 +1,7 @@
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -231,6 +235,39 @@ void HttpServer::Impl::add_static_routes() {
         });
 }
 
+namespace {
+
+int port_of(const sockaddr_storage& addr) {
+  if (addr.ss_family == AF_INET) return ntohs(reinterpret_cast<const sockaddr_in&>(addr).sin_port);
+  if (addr.ss_family == AF_INET6) return ntohs(reinterpret_cast<const sockaddr_in6&>(addr).sin6_port);
+  return -1;
+}
+
+// httplib 0.11 listens with a backlog of 5, compiled into Debian's library (issue #15, finding
+// 7): a burst of connections beyond it waits for SYN retransmits (1 s, then 3 s). On Linux a
+// second listen() on a listening socket sets its backlog anew, so the server's socket, found
+// among this process's descriptors by its port, gets `backlog` (capped by net.core.somaxconn).
+void raise_listen_backlog(int port, int backlog) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc/self/fd", ec)) {
+    int fd = -1;
+    try {
+      fd = std::stoi(e.path().filename().string());
+    } catch (const std::exception&) {
+      continue;
+    }
+    int listening = 0;
+    socklen_t len = sizeof listening;
+    if (getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 || listening == 0) continue;
+    sockaddr_storage addr{};
+    socklen_t addr_len = sizeof addr;
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &addr_len) != 0 || port_of(addr) != port) continue;
+    ::listen(fd, backlog);
+  }
+}
+
+}  // namespace
+
 HttpServer::HttpServer(ServerParams params, HttpServices services)
     : impl_(std::make_unique<Impl>()) {
   impl_->params = std::move(params);
@@ -252,6 +289,7 @@ int HttpServer::bind() {
                                " (in use or not permitted)");
     impl_->port = p.port;
   }
+  raise_listen_backlog(impl_->port, p.listen_backlog);
   return impl_->port;
 }
 

@@ -36,6 +36,7 @@ struct ServerParams {
   // Connection threads at most (one per open connection, started on demand): slow or idle
   // clients must outnumber this before other requests wait. SSE streams count too.
   int max_connection_threads = 256;
+  int listen_backlog = 512;  // connections the kernel queues before accept (capped by somaxconn)
   int max_sse_streams = 16;     // open event streams; more gives 503
   double sse_heartbeat_s = 10.0;  // a comment line on an idle stream at this period
   int max_events_per_job = 2000;  // event history kept for Last-Event-ID resume
@@ -75,6 +76,7 @@ struct ServerParams {
     v.field("max_queued_jobs", max_queued_jobs, common::Limits<int>{0, 10000});
     v.field("http_threads", http_threads, common::Limits<int>{2, 256});
     v.field("max_connection_threads", max_connection_threads, common::Limits<int>{4, 4096});
+    v.field("listen_backlog", listen_backlog, common::Limits<int>{1, 65535});
     v.field("max_sse_streams", max_sse_streams, common::Limits<int>{1, 1024});
     v.field("sse_heartbeat_s", sse_heartbeat_s, common::Limits<double>{0.05, 3600.0});
     v.field("max_events_per_job", max_events_per_job, common::Limits<int>{10, 1000000});

@@ -58,5 +58,24 @@ TEST(SlowClients, SixtyFourSlowlorisConnectionsDoNotStarveLivez) {
   for (int fd : slow) close(fd);
 }
 
+// Finding 7: the listen backlog was httplib's 5 (a burst of 200 clients waited on SYN
+// retransmits); `ss` shows a listening socket's backlog as its Send-Q.
+TEST(SlowClients, TheListenBacklogIsTheConfiguredOne) {
+  if (std::system("command -v ss > /dev/null 2>&1") != 0) GTEST_SKIP() << "no ss (iproute2) here";
+  const std::string dir = test_dir("listen_backlog");
+  ServerProcess server(kBin, dir, dir, {"listen_backlog=300"});
+  const std::string out = dir + "/ss.txt";
+  ASSERT_EQ(std::system(("ss -Hltn 'sport = :" + std::to_string(port_of(server.url())) + "' > " + out).c_str()), 0);
+  std::istringstream line(testing::slurp(out));
+  std::string state;
+  long recv_q = -1, send_q = -1;
+  line >> state >> recv_q >> send_q;
+  EXPECT_EQ(state, "LISTEN") << testing::slurp(out);
+  std::ifstream somaxconn("/proc/sys/net/core/somaxconn");
+  long cap = 4096;
+  somaxconn >> cap;
+  EXPECT_EQ(send_q, std::min(300L, cap)) << testing::slurp(out);
+}
+
 }  // namespace
 }  // namespace emvlio::server
