@@ -46,6 +46,17 @@ struct NoiseRemovalParams {
   int min_cluster_points = 10;           // keep clusters at least this large ...
   int min_cluster_points_multi_row = 5;  // ... or at least this large ...
   int min_cluster_rows = 3;              // ... when they span this many rows
+  // Planar patches among the dropped points (issue #16): the angle criterion parts a facade or
+  // far road seen at a grazing angle into small clusters. Dropped points are grouped into
+  // patches (neighbours closer than patch_link_m + 2 % of the range); a patch of at least
+  // patch_min_points whose best plane (RANSAC, patch_inlier_m) holds patch_min_inlier_fraction
+  // of it is kept (its inliers). Leaves and speckle have no such plane. 0 points: off.
+  // On the real OS0-128 frame decimated to 16 rings, facade drops 6.9 % -> 3.8 %
+  // (docs/NOISE_REMOVAL.md).
+  int patch_min_points = 10;
+  double patch_link_m = 0.3;
+  double patch_inlier_m = 0.05;
+  double patch_min_inlier_fraction = 0.8;
 
   template <class V>
   void visit(V& v) {
@@ -55,6 +66,10 @@ struct NoiseRemovalParams {
     v.field("min_cluster_points_multi_row", min_cluster_points_multi_row,
             common::Limits<int>{1, 100000});
     v.field("min_cluster_rows", min_cluster_rows, common::Limits<int>{1, 1024});
+    v.field("patch_min_points", patch_min_points, common::Limits<int>{0, 100000});
+    v.field("patch_link_m", patch_link_m, common::Limits<double>{0.0, 10.0});
+    v.field("patch_inlier_m", patch_inlier_m, common::Limits<double>{0.001, 1.0});
+    v.field("patch_min_inlier_fraction", patch_min_inlier_fraction, common::Limits<double>{0.0, 1.0});
   }
 };
 

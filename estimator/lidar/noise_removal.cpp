@@ -36,6 +36,7 @@ const NoiseRemovalStats& NoiseRemoval::apply(const RangeImage& image) {
   if (ground_params_.enabled) mark_ground(image);
   if (params_.enabled) {
     cluster(image);
+    if (params_.patch_min_points > 0) rescue_planar_patches(image);
   } else {
     for (std::size_t i = 0; i < n; ++i)
       if (label_[i] != kEmpty) keep_[i] = 1;
@@ -152,6 +153,74 @@ void NoiseRemoval::cluster(const RangeImage& image) {
       continue;
     }
     for (int px : members_) keep_[static_cast<std::size_t>(px)] = 1;
+  }
+}
+
+void NoiseRemoval::grow_patch(const RangeImage& image, int seed, std::vector<unsigned char>& visited) {
+  const int rows = image.rows(), cols = image.cols();
+  members_.clear();
+  members_.push_back(seed);
+  visited[static_cast<std::size_t>(seed)] = 1;
+  for (std::size_t head = 0; head < members_.size(); ++head) {
+    const int px = members_[head];
+    const int r = px / cols, c = px % cols;
+    const Eigen::Vector3f& p = image.point(px);
+    const float link = static_cast<float>(params_.patch_link_m) + 0.02f * image.range(px);
+    const float link2 = link * link;
+    const int left = c > 0 ? c - 1 : cols - 1, right = c + 1 < cols ? c + 1 : 0;  // azimuth wraps
+    for (int rr = std::max(0, r - 1); rr <= std::min(rows - 1, r + 1); ++rr)
+      for (const int cc : {left, c, right}) {
+        const int q = rr * cols + cc;
+        const auto u = static_cast<std::size_t>(q);
+        if (q == px || visited[u] || keep_[u] || label_[u] == kEmpty) continue;
+        if ((image.point(q) - p).squaredNorm() > link2) continue;
+        visited[u] = 1;
+        members_.push_back(q);
+      }
+  }
+}
+
+// RANSAC with a fixed sequence (deterministic): up to 24 planes through three members each,
+// stopping at the first that holds 95 % (a wall's fragment finds one at once; a hedge never).
+std::size_t NoiseRemoval::keep_plane_of_patch(const RangeImage& image) {
+  const std::size_t n = members_.size();
+  std::uint64_t state = 0x9e3779b97f4a7c15ull ^ n;
+  const auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<std::size_t>(state >> 33) % n;
+  };
+  const float tol = static_cast<float>(params_.patch_inlier_m);
+  Eigen::Vector3f best_n = Eigen::Vector3f::Zero();
+  float best_d = 0.f;
+  std::size_t best = 0;
+  // Hypotheses are scored on at most 64 evenly spaced members (a tree crown's patch has
+  // thousands); the winner is counted on all of them.
+  const std::size_t stride = std::max<std::size_t>(1, n / 64);
+  const std::size_t sampled = (n + stride - 1) / stride;
+  for (int it = 0; it < 24 && best < 0.95 * static_cast<double>(sampled); ++it) {
+    const Eigen::Vector3f& a = image.point(members_[next()]);
+    Eigen::Vector3f normal = (image.point(members_[next()]) - a).cross(image.point(members_[next()]) - a);
+    if (normal.squaredNorm() < 1e-12f) continue;
+    normal.normalize();
+    const float d = -normal.dot(a);
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < n; k += stride) count += std::abs(normal.dot(image.point(members_[k])) + d) < tol;
+    if (count > best) best = count, best_n = normal, best_d = d;
+  }
+  if (best < params_.patch_min_inlier_fraction * static_cast<double>(sampled)) return 0;
+  best = 0;
+  for (int px : members_)
+    if (std::abs(best_n.dot(image.point(px)) + best_d) < tol) keep_[static_cast<std::size_t>(px)] = 1, ++best;
+  return best;
+}
+
+void NoiseRemoval::rescue_planar_patches(const RangeImage& image) {
+  std::vector<unsigned char> visited(label_.size(), 0);
+  for (std::size_t i = 0; i < label_.size(); ++i) {
+    if (visited[i] || label_[i] == kEmpty || keep_[i]) continue;
+    grow_patch(image, static_cast<int>(i), visited);
+    if (members_.size() >= static_cast<std::size_t>(params_.patch_min_points))
+      stats_.rescued += keep_plane_of_patch(image);
   }
 }
 

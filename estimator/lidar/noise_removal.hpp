@@ -33,6 +33,7 @@ struct NoiseRemovalStats {
   std::size_t clusters_dropped = 0;
   std::size_t kept = 0;            // pixels kept (ground + kept clusters)
   std::size_t dropped = 0;         // pixels dropped as noise
+  std::size_t rescued = 0;         // dropped by the clusters, kept as planar patches
   double dropped_fraction() const { return pixels ? double(dropped) / double(pixels) : 0.0; }
 };
 
@@ -69,6 +70,11 @@ class NoiseRemoval {
   std::size_t flood_fill(const RangeImage& image, int seed, std::int32_t id, int& rows_spanned,
                          bool& touches_ground);
   bool connected(const RangeImage& image, int a, int b) const;
+  void rescue_planar_patches(const RangeImage& image);
+  // The dropped pixels reachable from `seed` (left in members_), each marked visited.
+  void grow_patch(const RangeImage& image, int seed, std::vector<unsigned char>& visited);
+  // Of members_, those within patch_inlier_m of their best plane, when they are enough.
+  std::size_t keep_plane_of_patch(const RangeImage& image);
 
   GroundParams ground_params_;
   NoiseRemovalParams params_;

@@ -2,8 +2,8 @@
 // the module's own ground labels: on the real OS0-128 frame and on it decimated to 64, 32 and
 // 16 rings, a RANSAC ground plane and the largest vertical planes (facades, walls) are found
 // in the raw points; the fraction of their inliers that noise removal drops is the measure.
-// The bounds hold today's levels: the goal (no ground streak, no facade dropped) is
-// not reached yet.
+// The bounds hold today's levels with the planar patches kept: the goal (no ground
+// streak, no facade dropped) is not reached yet.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -51,10 +51,11 @@ Plane ransac(const std::vector<Eigen::Vector3f>& pts, double tol, Accept accept,
 
 struct Structure {
   std::size_t ground = 0, ground_dropped = 0, facade = 0, facade_dropped = 0;
+  double dropped_fraction = 0.0;  // of all points
 };
 
 // Every `step`-th ring of the frame (Ouster numbers rings from the top) as a sparser sensor.
-Structure measure(const std::vector<common::LidarPoint>& all, int step) {
+Structure measure(const std::vector<common::LidarPoint>& all, int step, NoiseRemovalParams params = {}) {
   auto lidar = io::load_params_file<common::RigParams>(std::string(EMVLIO_SOURCE_DIR) +
                                                        "/config/rigs/ouster_os0_128.yaml").lidar;
   std::vector<common::LidarPoint> points;
@@ -66,8 +67,8 @@ Structure measure(const std::vector<common::LidarPoint>& all, int step) {
   lidar.vertical_fov_min_rad = (45.0 - (128 - step) * spacing) * M_PI / 180.0;
   RangeImage image(lidar);
   image.project(points);
-  NoiseRemoval nr;
-  nr.apply(image);
+  NoiseRemoval nr(GroundParams{}, params);
+  const NoiseRemovalStats stats = nr.apply(image);
   std::vector<Eigen::Vector3f> near_low, all_pts;
   std::vector<int> pixel_of;
   for (int px = 0; px < lidar.rings * lidar.columns; ++px) {
@@ -81,6 +82,7 @@ Structure measure(const std::vector<common::LidarPoint>& all, int step) {
   std::mt19937 rng(11);
   const Plane ground = ransac(near_low, 0.08, [](const Eigen::Vector3d& n) { return std::abs(n.z()) > 0.95; }, rng);
   Structure s;
+  s.dropped_fraction = stats.dropped_fraction();
   std::vector<Eigen::Vector3f> rest;
   std::vector<int> rest_pixel;
   for (std::size_t i = 0; i < all_pts.size(); ++i) {
@@ -119,14 +121,21 @@ TEST(NoiseStructure, IndependentGroundAndFacadesSurviveOnEveryRingCount) {
     const Structure s = measure(points, step);
     const double g = 100.0 * s.ground_dropped / std::max<std::size_t>(1, s.ground);
     const double f = 100.0 * s.facade_dropped / std::max<std::size_t>(1, s.facade);
-    std::printf("%3d rings: ground %zu points, %.2f %% dropped; facades %zu points, %.2f %% dropped\n",
-                128 / step, s.ground, g, s.facade, f);
+    std::printf("%3d rings: ground %zu points, %.2f %% dropped; facades %zu points, %.2f %% dropped; "
+                "all %.2f %% dropped\n",
+                128 / step, s.ground, g, s.facade, f, 100.0 * s.dropped_fraction);
     EXPECT_GT(s.ground, 500u);
     EXPECT_GT(s.facade, 500u);
-    // Today's levels (2026-12-24, docs/NOISE_REMOVAL.md), as a guard until deliver 4 lowers
-    // them: ground 0.5-1.6 %, facades 1.4-6.9 % dropped.
-    EXPECT_LT(g, 2.0) << 128 / step << " rings";
-    EXPECT_LT(f, 8.0) << 128 / step << " rings";
+    // With the planar patches kept (default): ground 0.5-1.0 %, facades 1.4-3.8 % dropped;
+    // without them 0.5-1.6 % and 1.4-6.9 % (docs/NOISE_REMOVAL.md). Clutter still goes.
+    EXPECT_LT(g, 1.2) << 128 / step << " rings";
+    EXPECT_LT(f, 4.5) << 128 / step << " rings";
+    EXPECT_GT(s.dropped_fraction, 0.08) << 128 / step << " rings: the noise removal must still remove";
+    NoiseRemovalParams without;
+    without.patch_min_points = 0;
+    const Structure old = measure(points, step, without);
+    EXPECT_LE(s.facade_dropped, old.facade_dropped) << 128 / step << " rings";
+    EXPECT_LE(s.ground_dropped, old.ground_dropped) << 128 / step << " rings";
   }
 }
 

@@ -88,13 +88,14 @@ void stage_range_image(benchmark::State& state) {
   for (auto _ : state) image.project(scan->points);
 }
 
-void stage_noise_removal(benchmark::State& state, bool enabled) {
+void stage_noise_removal(benchmark::State& state, bool enabled, bool planar_patches) {
   const auto* scan = os0_frame();
   if (!scan) return state.SkipWithError("no OS0-128 frame under ../shared/data/real");
   lidar::RangeImage image(os0_128());
   image.project(scan->points);
   lidar::NoiseRemovalParams p;
   p.enabled = enabled;
+  if (!planar_patches) p.patch_min_points = 0;
   lidar::NoiseRemoval nr({}, p);
   for (auto _ : state) nr.apply(image);
   state.counters["kept"] = static_cast<double>(nr.stats().kept);
@@ -169,8 +170,9 @@ void scan_match(benchmark::State& state, map::MapStructure structure, bool nns_s
 
 BENCHMARK(stage_deskew)->Name("lidar/stage/deskew")->Unit(benchmark::kMillisecond);
 BENCHMARK(stage_range_image)->Name("lidar/stage/range_image")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(stage_noise_removal, on, true)->Name("lidar/stage/noise_removal")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(stage_noise_removal, off, false)->Name("lidar/stage/ground_only")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(stage_noise_removal, on, true, true)->Name("lidar/stage/noise_removal")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(stage_noise_removal, no_patches, true, false)->Name("lidar/stage/noise_removal/no_planar_patches")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(stage_noise_removal, off, false, true)->Name("lidar/stage/ground_only")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(stage_features, after_noise_removal, true)->Name("lidar/stage/features/after_noise_removal")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(stage_features, without_noise_removal, false)->Name("lidar/stage/features/without_noise_removal")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(frontend, noise_removal_on, true)->Name("lidar/frontend/noise_removal_on")->Unit(benchmark::kMillisecond);
