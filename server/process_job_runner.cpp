@@ -18,6 +18,7 @@
 
 #include "estimator/io/atomic_file.hpp"
 #include "server/job_json.hpp"
+#include "server/unique_fd.hpp"
 #include "server/worker_protocol.hpp"
 
 namespace emvlio::server {
@@ -117,22 +118,6 @@ class WorkerProcess {
   int status_ = 0;
 };
 
-class Fd {
- public:
-  explicit Fd(int fd = -1) : fd_(fd) {}
-  ~Fd() { reset(); }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-  void reset() {
-    if (fd_ >= 0) close(fd_);
-    fd_ = -1;
-  }
-
- private:
-  int fd_;
-};
-
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The last line the worker wrote to worker.log, short and printable (it may quote a file).
@@ -170,8 +155,8 @@ class WorkerSession {
     io::write_file_atomically(ctx_.job_dir + "/job.json", job_record_to_json(info));
     int pipe_fds[2];
     if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw_errno("cannot create the job's progress pipe");
-    Fd read_end(pipe_fds[0]), write_end(pipe_fds[1]);
-    Fd log(open((ctx_.job_dir + "/worker.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    UniqueFd read_end(pipe_fds[0]), write_end(pipe_fds[1]);
+    UniqueFd log(open((ctx_.job_dir + "/worker.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
     if (log.get() < 0) throw_errno("cannot create " + ctx_.job_dir + "/worker.log");
     if (fcntl(read_end.get(), F_SETFL, O_NONBLOCK) != 0) throw_errno("cannot set up the progress pipe");
     WorkerProcess worker(worker_command(options_, ctx_), write_end.get(), log.get(), options_.memory_limit_mb);
@@ -276,6 +261,17 @@ class WorkerSession {
 
 ProcessJobRunner::ProcessJobRunner(WorkerProcessOptions options, std::unique_ptr<JobRunner> checker)
     : options_(std::move(options)), checker_(std::move(checker)) {}
+
+WorkerProcessOptions worker_process_options(const ServerParams& params, std::string executable,
+                                            std::string config_dir) {
+  WorkerProcessOptions o;
+  o.executable = std::move(executable);
+  o.config_dir = std::move(config_dir);
+  o.memory_limit_mb = params.job_memory_limit_mb;
+  o.timeout_s = params.job_timeout_s;
+  o.kill_grace_s = params.job_kill_grace_s;
+  return o;
+}
 
 JobResult ProcessJobRunner::run(const JobSpec& spec, const JobContext& context) {
   return WorkerSession(options_, context).run(spec);

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "server/job_runner.hpp"
+#include "server/server_params.hpp"
 
 namespace emvlio::server {
 
@@ -28,6 +29,10 @@ struct WorkerProcessOptions {
   double kill_grace_s = 1.0;         // from SIGTERM to SIGKILL when a job is canceled
   std::size_t max_message_bytes = std::size_t{1} << 30;  // one progress frame, at most
 };
+
+// The options `emvlio serve` runs its workers with: the limits of `params`.
+WorkerProcessOptions worker_process_options(const ServerParams& params, std::string executable,
+                                            std::string config_dir);
 
 class ProcessJobRunner : public JobRunner {
  public:

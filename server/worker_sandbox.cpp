@@ -9,6 +9,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "server/unique_fd.hpp"
+
 namespace emvlio::server {
 
 namespace {
@@ -23,26 +25,12 @@ constexpr __u64 kAbi1Rights = kReadRights | kExecRights | kWriteRights | LANDLOC
                               LANDLOCK_ACCESS_FS_MAKE_SOCK | LANDLOCK_ACCESS_FS_MAKE_FIFO |
                               LANDLOCK_ACCESS_FS_MAKE_BLOCK | LANDLOCK_ACCESS_FS_MAKE_SYM;
 
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-
- private:
-  int fd_;
-};
-
 std::string errno_text(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
 
 // Allows `rights` beneath `path`; false (with errno) on a real failure, true when added or when
 // the path does not exist.
 bool allow(int ruleset, const std::string& path, __u64 rights) {
-  Fd dir(open(path.c_str(), O_PATH | O_CLOEXEC));
+  UniqueFd dir(open(path.c_str(), O_PATH | O_CLOEXEC));
   if (dir.get() < 0) return errno == ENOENT || errno == ENOTDIR;
   landlock_path_beneath_attr rule{};
   rule.allowed_access = rights;
@@ -67,7 +55,7 @@ SandboxResult confine_worker(const std::vector<std::string>& read_only, const st
   const __u64 handled = kAbi1Rights | (abi >= 2 ? LANDLOCK_ACCESS_FS_REFER : 0);
   landlock_ruleset_attr attr{};
   attr.handled_access_fs = handled;
-  Fd ruleset(static_cast<int>(syscall(SYS_landlock_create_ruleset, &attr, sizeof attr, 0)));
+  UniqueFd ruleset(static_cast<int>(syscall(SYS_landlock_create_ruleset, &attr, sizeof attr, 0)));
   if (ruleset.get() < 0) {
     out.note = errno_text("landlock_create_ruleset");
     return out;

@@ -58,14 +58,9 @@ server::ServerComponents shipped_components(const server::ServerParams& params, 
   server::ServerComponents c;
   const std::string config_dir = params.config_dir.empty() ? default_config_dir() : params.config_dir;
   // Each job in its own process (issue #15): `emvlio worker`, this very binary.
-  server::WorkerProcessOptions worker;
-  worker.executable = std::filesystem::read_symlink("/proc/self/exe").string();
-  worker.config_dir = config_dir;
-  worker.memory_limit_mb = params.job_memory_limit_mb;
-  worker.timeout_s = params.job_timeout_s;
-  worker.kill_grace_s = params.job_kill_grace_s;
   c.runner = std::make_unique<server::ProcessJobRunner>(
-      worker, std::make_unique<server::EstimatorJobRunner>(config_dir));
+      server::worker_process_options(params, std::filesystem::read_symlink("/proc/self/exe").string(), config_dir),
+      std::make_unique<server::EstimatorJobRunner>(config_dir));
   c.render_factory = server::make_snapshot_render_factory(params.render);
   const render::RenderParams render_params = params.render;
   c.write_exports = [render_params](const odometry::OdometrySnapshot& s, const std::string& dir) {

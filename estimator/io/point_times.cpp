@@ -14,6 +14,10 @@ constexpr double kNearStart = 0.1;       // of a turn: where order decides the s
 constexpr double kSmallStep_rad = 0.2;   // consecutive points this close are neighbours in a ring
 constexpr double kMinInOrder = 0.9;
 
+// Runs of this many consecutive points hold every ring at one moment when the file lists the
+// scan column by column (column_major, ring_time_corrections_ns).
+std::size_t block_size(std::size_t ring_count) { return std::max<std::size_t>(16, 2 * ring_count); }
+
 double azimuth(const common::LidarPoint& p) { return std::atan2(double(p.y), double(p.x)); }
 
 double wrap_pi(double a) { return a - kTwoPi * std::floor((a + kTwoPi / 2) / kTwoPi); }
@@ -71,7 +75,7 @@ double median_of(std::vector<double>& v) {
 // True when the file lists the scan column by column: then a run of 2 x rings points holds
 // points of more than a quarter of the rings (listed ring by ring, one or two).
 bool column_major(const std::vector<common::LidarPoint>& points, std::size_t ring_count) {
-  const std::size_t run = std::max<std::size_t>(16, 2 * ring_count);
+  const std::size_t run = block_size(ring_count);
   std::size_t runs = 0, mixed = 0;
   std::vector<char> seen(ring_count, 0);
   for (std::size_t start = 0; start + run <= points.size(); start += run) {
@@ -92,7 +96,7 @@ bool column_major(const std::vector<common::LidarPoint>& points, std::size_t rin
 std::vector<double> ring_time_corrections_ns(const std::vector<common::LidarPoint>& points,
                                              const std::vector<std::vector<std::size_t>>& rings,
                                              double period_ns) {
-  const std::size_t block = std::max<std::size_t>(16, 2 * rings.size());
+  const std::size_t block = block_size(rings.size());
   std::vector<double> block_median((points.size() + block - 1) / block, 0.0);
   std::vector<bool> usable(block_median.size(), false);
   std::vector<double> times;

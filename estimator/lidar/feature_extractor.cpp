@@ -14,13 +14,11 @@ void FeatureExtractor::gather(const RangeImage& image, const NoiseRemoval& kept)
   column_.clear();
   ring_begin_.clear();
   ring_end_.clear();
-  point_of_pixel_.assign(static_cast<std::size_t>(image.rows()) * static_cast<std::size_t>(image.cols()), -1);
   for (int r = 0; r < image.rows(); ++r) {
     ring_begin_.push_back(points_.size());
     for (int c = 0; c < image.cols(); ++c) {
       const int px = image.pixel(r, c);
       if (!image.valid(px) || !kept.kept(px)) continue;
-      point_of_pixel_[static_cast<std::size_t>(px)] = static_cast<std::int32_t>(points_.size());
       points_.push_back(image.point(px));
       range_.push_back(image.range(px));
       column_.push_back(c);
@@ -149,7 +147,13 @@ void FeatureExtractor::extract(const RangeImage& image, const NoiseRemoval& kept
 void FeatureExtractor::keep_displaced(const RangeImage& image, const Eigen::Matrix3f& R,
                                       const Eigen::Vector3f& t) {
   displaced_kept_ = 0;
-  if (params_.displaced_max_range_ratio <= 0.0) return;
+  if (params_.displaced_max_range_ratio <= 0.0 || image.displaced().empty()) return;
+  // Where each kept pixel's point is in points_ (only scans with collisions pay for the map).
+  point_of_pixel_.assign(static_cast<std::size_t>(image.rows()) * static_cast<std::size_t>(image.cols()), -1);
+  for (std::size_t r = 0; r < ring_begin_.size(); ++r)
+    for (std::size_t i = ring_begin_[r]; i < ring_end_[r]; ++i)
+      point_of_pixel_[static_cast<std::size_t>(image.pixel(static_cast<int>(r), column_[i]))] =
+          static_cast<std::int32_t>(i);
   const bool all_planar = params_.mode == FeatureMode::kAllPlanar;
   for (const auto& d : image.displaced()) {
     const std::int32_t i = point_of_pixel_[static_cast<std::size_t>(d.pixel)];

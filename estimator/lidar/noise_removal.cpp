@@ -156,11 +156,11 @@ void NoiseRemoval::cluster(const RangeImage& image) {
   }
 }
 
-void NoiseRemoval::grow_patch(const RangeImage& image, int seed, std::vector<unsigned char>& visited) {
+void NoiseRemoval::grow_patch(const RangeImage& image, int seed) {
   const int rows = image.rows(), cols = image.cols();
   members_.clear();
   members_.push_back(seed);
-  visited[static_cast<std::size_t>(seed)] = 1;
+  visited_[static_cast<std::size_t>(seed)] = 1;
   for (std::size_t head = 0; head < members_.size(); ++head) {
     const int px = members_[head];
     const int r = px / cols, c = px % cols;
@@ -172,9 +172,9 @@ void NoiseRemoval::grow_patch(const RangeImage& image, int seed, std::vector<uns
       for (const int cc : {left, c, right}) {
         const int q = rr * cols + cc;
         const auto u = static_cast<std::size_t>(q);
-        if (q == px || visited[u] || keep_[u] || label_[u] == kEmpty) continue;
+        if (q == px || visited_[u] || keep_[u] || label_[u] == kEmpty) continue;
         if ((image.point(q) - p).squaredNorm() > link2) continue;
-        visited[u] = 1;
+        visited_[u] = 1;
         members_.push_back(q);
       }
   }
@@ -215,10 +215,10 @@ std::size_t NoiseRemoval::keep_plane_of_patch(const RangeImage& image) {
 }
 
 void NoiseRemoval::rescue_planar_patches(const RangeImage& image) {
-  std::vector<unsigned char> visited(label_.size(), 0);
+  visited_.assign(label_.size(), 0);
   for (std::size_t i = 0; i < label_.size(); ++i) {
-    if (visited[i] || label_[i] == kEmpty || keep_[i]) continue;
-    grow_patch(image, static_cast<int>(i), visited);
+    if (visited_[i] || label_[i] == kEmpty || keep_[i]) continue;
+    grow_patch(image, static_cast<int>(i));
     if (members_.size() >= static_cast<std::size_t>(params_.patch_min_points))
       stats_.rescued += keep_plane_of_patch(image);
   }

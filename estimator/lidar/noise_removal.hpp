@@ -72,7 +72,7 @@ class NoiseRemoval {
   bool connected(const RangeImage& image, int a, int b) const;
   void rescue_planar_patches(const RangeImage& image);
   // The dropped pixels reachable from `seed` (left in members_), each marked visited.
-  void grow_patch(const RangeImage& image, int seed, std::vector<unsigned char>& visited);
+  void grow_patch(const RangeImage& image, int seed);
   // Of members_, those within patch_inlier_m of their best plane, when they are enough.
   std::size_t keep_plane_of_patch(const RangeImage& image);
 
@@ -83,6 +83,7 @@ class NoiseRemoval {
   std::vector<int> queue_;      // flood-fill queue, reused
   std::vector<int> members_;    // pixels of the current cluster, reused
   std::vector<std::int32_t> row_seen_;  // last cluster id seen per row (row-span count)
+  std::vector<unsigned char> visited_;  // planar patches: pixels already in a patch, reused
   NoiseRemovalStats stats_;
   float tan2_theta_ = 0.f;
 };

@@ -94,13 +94,18 @@ inline int run_command(const std::string& command, const std::string& log) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-// The first scan file named in a sequence folder's lidar/index.csv.
-inline std::string first_scan_file(const std::string& folder) {
+// The scan files named in a sequence folder's lidar/index.csv, in order.
+inline std::vector<std::string> scan_files(const std::string& folder) {
   std::ifstream in(folder + "/lidar/index.csv");
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') return folder + "/lidar/" + line.substr(line.find(',') + 1);
-  return "";
+  std::vector<std::string> files;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') files.push_back(folder + "/lidar/" + line.substr(line.find(',') + 1));
+  return files;
+}
+
+inline std::string first_scan_file(const std::string& folder) {
+  const auto files = scan_files(folder);
+  return files.empty() ? "" : files.front();
 }
 
 inline std::string test_dir(const std::string& name) {

@@ -214,13 +214,9 @@ TEST(WorkerProcess, AFileSwappedForASymlinkOutOfTheRootsDuringTheJobIsNotRead) {
   httplib::Client cli(server.url());
   const std::string id = submit(cli, "good");
   ASSERT_GT(running_worker(cli, server, id), 0);  // started: the walk found nothing wrong
-  std::string last;
-  {
-    std::ifstream index(data + "/good/lidar/index.csv");
-    for (std::string line; std::getline(index, line);)
-      if (!line.empty() && line[0] != '#') last = data + "/good/lidar/" + line.substr(line.find(',') + 1);
-  }
-  ASSERT_FALSE(last.empty());
+  const auto scans = testing::scan_files(data + "/good");
+  ASSERT_FALSE(scans.empty());
+  const std::string last = scans.back();
   fs::remove(last);
   fs::create_symlink(dir + "/outside.pcd", last);
   ASSERT_TRUE(wait_for(cli, "/api/jobs/" + id, ended, 20.0));

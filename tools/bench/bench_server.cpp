@@ -141,12 +141,11 @@ int run_bench_server(const Args& args) {
   params.port = 0;
   params.data_dir = data;
   server::ServerComponents c;
-  server::WorkerProcessOptions worker;  // as `emvlio serve`: each job in a worker process
-  worker.executable = std::filesystem::read_symlink("/proc/self/exe").string();
-  worker.config_dir = default_config_dir();
-  worker.memory_limit_mb = params.job_memory_limit_mb;
+  // As `emvlio serve`: each job in a worker process.
   c.runner = std::make_unique<server::ProcessJobRunner>(
-      worker, std::make_unique<server::EstimatorJobRunner>(default_config_dir()));
+      server::worker_process_options(params, std::filesystem::read_symlink("/proc/self/exe").string(),
+                                     default_config_dir()),
+      std::make_unique<server::EstimatorJobRunner>(default_config_dir()));
   c.render_factory = server::make_snapshot_render_factory(params.render);
   c.write_exports = server::write_trajectory_exports;
   c.default_config_dir = default_config_dir();
