@@ -15,11 +15,11 @@
 
 namespace emvlio::runner {
 
-enum class InputKind { kScenario, kFolder, kBag };
+enum class InputKind { kScenario, kFolder, kBag, kAsl };
 
 struct InputSpec {
   InputKind kind = InputKind::kScenario;
-  std::string input;            // scenario name or YAML; folder; bag
+  std::string input;            // scenario name or YAML; folder; bag; ASL dataset (mav0 or its parent)
   std::string cameras = "all";  // all | none | id,id,... (ids of the rig)
   // A TUM file in the rig's ground-truth frame; empty: the input's own (scenario truth,
   // a folder's groundtruth.tum, <name>.groundtruth.tum next to a bag).
@@ -37,12 +37,19 @@ struct OpenedInput {
   std::pair<common::Timestamp, common::Timestamp> span{0, 0};
 };
 
-// The kind of a recorded input path: a bag by its ".bag" extension, else a folder.
+// The kind of a recorded input path: a bag by its ".bag" extension, an ASL dataset by its
+// imu0/data.csv (in the path or its mav0/), else a sequence folder.
 InputKind recorded_input_kind(const std::string& path);
 
 // The rig a run uses unless one is given: a folder's own rig.yaml, else the simulator rig
 // (config_dir/rigs/sim_default.yaml).
 std::string default_rig_path(const InputSpec& spec, const std::string& config_dir);
+
+// The run's configuration: the rig from `rig_path`, or when that is empty the input's own (an
+// ASL dataset's sensor.yaml files, a folder's rig.yaml, else the simulator rig).
+RunConfig load_input_run_config(const InputSpec& spec, const std::string& estimator_path,
+                                const std::string& rig_path, const std::string& config_dir,
+                                const std::vector<std::string>& set_overrides);
 
 // The rig with only the selected cameras (rig order); std::invalid_argument on an unknown id.
 common::RigParams with_cameras(const common::RigParams& rig, const std::string& selection);

@@ -77,8 +77,7 @@ void EstimatorJobRunner::validate(const JobSpec& spec) const {
 JobResult EstimatorJobRunner::run(const JobSpec& spec, const JobContext& ctx) {
   // Again at the start: the folder may have changed since it was submitted (or resubmitted).
   if (spec.input_kind != InputKind::kScenario) io::check_dataset_confined(spec.input, ctx.dataset_roots);
-  const runner::RunConfig config = runner::load_run_config(
-      config_dir_ + "/estimator.yaml", job_rig_path(spec, config_dir_), spec.overrides);
+  const runner::RunConfig config = load_job_config(spec, config_dir_);
   runner::write_effective_config(config, ctx.job_dir);
   runner::OpenedInput in = runner::open_input(job_input_spec(spec, config_dir_), config);
   JobObserver observer(ctx);

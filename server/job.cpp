@@ -35,6 +35,7 @@ const char* input_kind_name(InputKind k) {
     case InputKind::kScenario: return "scenario";
     case InputKind::kFolder: return "folder";
     case InputKind::kBag: return "bag";
+    case InputKind::kAsl: return "asl";
   }
   return "?";
 }

@@ -18,7 +18,7 @@ const char* job_state_name(JobState s);
 JobState job_state_from_name(const std::string& name);
 bool is_terminal(JobState s);  // completed, failed, canceled, interrupted
 
-enum class InputKind { kScenario, kFolder, kBag };
+enum class InputKind { kScenario, kFolder, kBag, kAsl };
 const char* input_kind_name(InputKind k);
 
 struct JobSpec {

@@ -38,8 +38,8 @@ const std::string& require_string(const json& j, const std::string& field) {
 }
 
 void parse_input(const json& j, JobSpec& spec) {
-  if (!j.is_object()) bad("input", "must be an object with one of scenario, folder, bag");
-  if (j.size() != 1) bad("input", "must have exactly one of scenario, folder, bag");
+  if (!j.is_object()) bad("input", "must be an object with one of scenario, folder, bag, asl");
+  if (j.size() != 1) bad("input", "must have exactly one of scenario, folder, bag, asl");
   // Not `*j.items().begin()`: that binds to a proxy inside a temporary iterator, dead at the
   // end of the statement (AddressSanitizer: stack-use-after-scope, found by fuzz_job_request).
   const auto first = j.begin();
@@ -48,7 +48,8 @@ void parse_input(const json& j, JobSpec& spec) {
   if (key == "scenario") spec.input_kind = InputKind::kScenario;
   else if (key == "folder") spec.input_kind = InputKind::kFolder;
   else if (key == "bag") spec.input_kind = InputKind::kBag;
-  else bad("input." + key, "unknown field (expected scenario, folder or bag)");
+  else if (key == "asl") spec.input_kind = InputKind::kAsl;
+  else bad("input." + key, "unknown field (expected scenario, folder, bag or asl)");
   spec.input = require_string(value, "input." + key);
   if (spec.input.empty() || spec.input.size() > 4096) bad("input." + key, "must be 1-4096 chars");
 }
@@ -334,6 +335,7 @@ JobInfo job_record_from_json(const std::string& text) {
   const std::string kind = input.begin().key();
   info.spec.input_kind = kind == "folder" ? InputKind::kFolder
                          : kind == "bag"  ? InputKind::kBag
+                         : kind == "asl"  ? InputKind::kAsl
                                           : InputKind::kScenario;
   info.spec.input = input.begin().value().get<std::string>();
   info.spec.rig = j.value("rig", std::string());

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "estimator/io/asl_reader.hpp"
 #include "estimator/io/config.hpp"
 #include "estimator/io/dataset_confinement.hpp"
 #include "runner/run_config.hpp"
@@ -73,6 +74,7 @@ runner::InputSpec job_input_spec(const JobSpec& spec, const std::string& config_
     case InputKind::kScenario: input.kind = runner::InputKind::kScenario; break;
     case InputKind::kFolder: input.kind = runner::InputKind::kFolder; break;
     case InputKind::kBag: input.kind = runner::InputKind::kBag; break;
+    case InputKind::kAsl: input.kind = runner::InputKind::kAsl; break;
   }
   input.input = spec.input;
   input.cameras = spec.cameras;
@@ -82,7 +84,13 @@ runner::InputSpec job_input_spec(const JobSpec& spec, const std::string& config_
 
 std::string job_rig_path(const JobSpec& spec, const std::string& config_dir) {
   if (!spec.rig.empty()) return config_dir + "/rigs/" + spec.rig + ".yaml";
+  if (spec.input_kind == InputKind::kAsl) return "";  // made from the dataset's sensor.yaml files
   return runner::default_rig_path(job_input_spec(spec, config_dir), config_dir);
+}
+
+runner::RunConfig load_job_config(const JobSpec& spec, const std::string& config_dir) {
+  return runner::load_input_run_config(job_input_spec(spec, config_dir), config_dir + "/estimator.yaml",
+                                       job_rig_path(spec, config_dir), config_dir, spec.overrides);
 }
 
 std::vector<std::string> JobResolver::rigs() const {
@@ -106,9 +114,14 @@ JobSpec JobResolver::resolve(JobSpec spec) const {
     case InputKind::kBag:
       spec.input = resolve_path(spec.input, "input.bag", false);
       break;
+    case InputKind::kAsl:
+      spec.input = resolve_path(spec.input, "input.asl", true);
+      if (!io::asl_mav_dir(spec.input))
+        throw RequestError(400, "input.asl", "is not an ASL dataset (no imu0/data.csv in it or in its mav0/)");
+      break;
   }
   if (!spec.rig.empty() && !is_plain_name(spec.rig)) throw RequestError(400, "rig", "must be a rig name");
-  if (!fs::is_regular_file(rig_path(spec)))
+  if (!(spec.input_kind == InputKind::kAsl && spec.rig.empty()) && !fs::is_regular_file(rig_path(spec)))
     throw RequestError(400, "rig", "unknown rig '" + spec.rig + "'");
   check_config(spec);
   return spec;
@@ -119,9 +132,11 @@ JobSpec JobResolver::resolve(JobSpec spec) const {
 void JobResolver::check_config(const JobSpec& spec) const {
   runner::RunConfig config;
   try {
-    config = runner::load_run_config(estimator_config_path(), rig_path(spec), spec.overrides);
+    config = load_job_config(spec, config_dir_);
   } catch (const io::ConfigError& e) {
-    const bool rig = fs::path(e.file()) == fs::path(rig_path(spec));
+    const std::string named = rig_path(spec);  // "": an ASL dataset's own rig
+    const bool rig = named.empty() ? fs::path(e.file()) != fs::path(estimator_config_path())
+                                   : fs::path(e.file()) == fs::path(named);
     // The loader names the first key component it does not know ("no" of "no.such.key");
     // the client gave the whole key: name that.
     std::string field = e.key_path();

@@ -16,7 +16,10 @@ namespace emvlio::server {
 // The run layer's input for a job, and the rig file it runs with: the named rig, or with none
 // named, a folder's own rig.yaml (else sim_default), as `emvlio run` chooses.
 runner::InputSpec job_input_spec(const JobSpec& spec, const std::string& config_dir);
+// "" for an ASL dataset without a named rig: its rig is made from its sensor.yaml files.
 std::string job_rig_path(const JobSpec& spec, const std::string& config_dir);
+// The job's effective configuration, loaded as `emvlio run` loads it.
+runner::RunConfig load_job_config(const JobSpec& spec, const std::string& config_dir);
 
 class JobResolver {
  public:

@@ -1,7 +1,9 @@
 // emvlio rig import-kalibr CAMCHAIN --out RIG [--rig BASE]: the cameras of a Kalibr
 // camchain-imucam.yaml written into a rig file (IMU and LiDAR from BASE, or the defaults).
+// emvlio rig import-asl MAV0 --out RIG: the rig an ASL dataset's sensor.yaml files describe.
 #include <iostream>
 
+#include "estimator/io/asl_reader.hpp"
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
 #include "estimator/io/kalibr_import.hpp"
@@ -11,6 +13,12 @@
 namespace emvlio::tools {
 
 namespace {
+
+void write_rig(const common::RigParams& rig, const std::string& out) {
+  const std::string yaml = io::params_to_yaml(rig);
+  io::load_params_text<common::RigParams>(yaml, out);  // what we write must load back
+  io::write_file_atomically(out, yaml);
+}
 
 int import_kalibr(const Args& args) {
   std::string out, base;
@@ -33,11 +41,28 @@ int import_kalibr(const Args& args) {
     if (same >= 0) c.role = rig.cameras[static_cast<std::size_t>(same)].role;
   }
   rig.cameras = std::move(cameras);
-  const std::string yaml = io::params_to_yaml(rig);
-  io::load_params_text<common::RigParams>(yaml, out);  // what we write must load back
-  io::write_file_atomically(out, yaml);
+  write_rig(rig, out);
   std::cout << "rig import-kalibr: " << rig.cameras.size() << " camera(s) from " << args[0]
             << " -> " << out << "\n";
+  return 0;
+}
+
+int import_asl(const Args& args) {
+  std::string out;
+  ArgParser p("rig import-asl MAV0",
+              "The rig of an ASL dataset (EuRoC, TUM-VI): the IMU's noise from imu0/sensor.yaml,\n"
+              "every camera cam<N> with T_imu_cam = T_BS(imu)^-1 * T_BS(cam), the ground truth's\n"
+              "frame, and no LiDAR (lidar.present false). MAV0 may be the folder holding mav0/.");
+  p.option("--out", out, "the rig YAML to write", "FILE");
+  if (args.empty() || args[0].rfind("--", 0) == 0) {
+    if (!p.parse(args)) return 0;
+    throw UsageError("the dataset folder is required");
+  }
+  if (!p.parse(Args(args.begin() + 1, args.end()))) return 0;
+  if (out.empty()) throw UsageError("--out is required");
+  const common::RigParams rig = io::read_asl_rig(args[0]);
+  write_rig(rig, out);
+  std::cout << "rig import-asl: " << rig.cameras.size() << " camera(s) from " << args[0] << " -> " << out << "\n";
   return 0;
 }
 
@@ -45,11 +70,13 @@ int import_kalibr(const Args& args) {
 
 int run_rig(const Args& args) {
   if (!args.empty() && args[0] == "import-kalibr") return import_kalibr(Args(args.begin() + 1, args.end()));
+  if (!args.empty() && args[0] == "import-asl") return import_asl(Args(args.begin() + 1, args.end()));
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::cout << "usage: emvlio rig import-kalibr CAMCHAIN --out RIG [--rig BASE]\n";
+    std::cout << "usage: emvlio rig import-kalibr CAMCHAIN --out RIG [--rig BASE]\n"
+                 "       emvlio rig import-asl MAV0 --out RIG\n";
     return 0;
   }
-  throw UsageError("rig: expected 'import-kalibr'");
+  throw UsageError("rig: expected 'import-kalibr' or 'import-asl'");
 }
 
 }  // namespace emvlio::tools

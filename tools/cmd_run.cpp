@@ -57,8 +57,8 @@ int run_run(const Args& args) {
                      "evaluation.json (with ground truth) and the effective config (config.yaml,\n"
                      "rig.yaml) into --out. Exits 1 when the estimator gave up.");
   p.option("--config", a.config, "estimator tuning YAML", "FILE")
-      .option("--rig", a.rig, "sensor rig YAML or a shipped rig's name (default: the input's rig.yaml or the simulator rig)", "FILE")
-      .option("--input", a.input, "ROS1 bag or sequence folder", "PATH")
+      .option("--rig", a.rig, "sensor rig YAML or a shipped rig's name (default: the input's rig.yaml, an ASL dataset's sensor.yaml files, or the simulator rig)", "FILE")
+      .option("--input", a.input, "ROS1 bag, sequence folder or ASL dataset (EuRoC: mav0 or its parent)", "PATH")
       .option("--scenario", a.scenario, "simulator scenario name or YAML instead of --input", "NAME")
       .repeated("--scenario-set", a.scenario_sets, "override a scenario key (duration_s=30)", "KEY=VALUE")
       .option("--gt", a.gt, "ground-truth trajectory (TUM, the rig's ground-truth frame)", "FILE")
@@ -69,8 +69,8 @@ int run_run(const Args& args) {
   if (a.out.empty()) throw UsageError("--out is required");
   if (a.input.empty() == a.scenario.empty()) throw UsageError("give exactly one of --input or --scenario");
   const runner::InputSpec spec = input_spec(a);
-  a.rig = a.rig.empty() ? runner::default_rig_path(spec, default_config_dir()) : rig_path(a.rig);
-  const runner::RunConfig cfg = runner::load_run_config(a.config, a.rig, a.sets);
+  const runner::RunConfig cfg = runner::load_input_run_config(
+      spec, a.config, a.rig.empty() ? std::string() : rig_path(a.rig), default_config_dir(), a.sets);
   std::filesystem::create_directories(a.out);
   runner::write_effective_config(cfg, a.out);
   runner::OpenedInput in = runner::open_input(spec, cfg);

@@ -60,6 +60,9 @@ struct CameraParams {
 };
 
 struct LidarParams {
+  // false: the rig has no LiDAR (a camera + IMU dataset such as EuRoC); readers then read no
+  // LiDAR stream, and the estimator runs the VIO alone (issue #21).
+  bool present = true;
   int rings = 64;
   int columns = 1024;
   double rate_hz = 10.0;
@@ -79,6 +82,7 @@ struct LidarParams {
 
   template <class V>
   void visit(V& v) {
+    v.field("present", present);
     v.field("rings", rings, Limits<int>{1, 1024});
     v.field("columns", columns, Limits<int>{16, 8192});
     v.field("rate_hz", rate_hz, Limits<double>{0.1, 100.0});

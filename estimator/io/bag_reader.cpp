@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "estimator/io/camera_image_file.hpp"
 #include "estimator/io/image_codec.hpp"
 #include "estimator/io/pointcloud2_codec.hpp"
 #include "estimator/io/ros_bag.hpp"
@@ -33,7 +34,7 @@ class BagSource : public SequenceSource {
     if (o.reorder_window_ns < 0 || o.max_buffered < 1)
       throw std::invalid_argument("BagReadOptions: reorder_window_ns >= 0, max_buffered >= 1");
     add_role(rig_.imu.topic, {0, {"sensor_msgs/Imu", ""}, "imu.topic"});
-    add_role(rig_.lidar.topic, {1, {"sensor_msgs/PointCloud2", ""}, "lidar.topic"});
+    if (rig_.lidar.present) add_role(rig_.lidar.topic, {1, {"sensor_msgs/PointCloud2", ""}, "lidar.topic"});
     for (std::size_t i = 0; i < rig_.cameras.size(); ++i)
       add_role(rig_.cameras[i].topic,
                {2 + static_cast<int>(i), {"sensor_msgs/Image", "sensor_msgs/CompressedImage"},
@@ -173,17 +174,7 @@ class BagSource : public SequenceSource {
       g = decode_grey(c.data.data(), c.data.size(), options_.max_image_pixels);
       stamp = c.header.stamp;
     }
-    if (g.width != cam.width || g.height != cam.height)
-      throw std::runtime_error("image is " + std::to_string(g.width) + "x" +
-                               std::to_string(g.height) + ", the rig says camera " + cam.id +
-                               " is " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
-    common::CameraImage img;
-    img.camera_id = cam.id;
-    img.stamp = stamp;
-    img.width = g.width;
-    img.height = g.height;
-    img.pixels = std::move(g.pixels);
-    return img;
+    return camera_image_from(std::move(g), cam, stamp);
   }
 
   common::RigParams rig_;

@@ -1,7 +1,6 @@
 // The sequence-folder reader: one cursor per stream (imu.csv, lidar/index.csv, one index per
 // rig camera), merged by (stamp, stream_rank). Only the head line of each stream is held, and a
 // payload (scan, image) is loaded when it is released: the read-ahead is one line per stream.
-#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,8 +8,9 @@
 
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
+#include "estimator/io/csv_stream.hpp"
 #include "estimator/io/folder_format.hpp"
-#include "estimator/io/image_codec.hpp"
+#include "estimator/io/camera_image_file.hpp"
 #include "estimator/io/point_cloud_io.hpp"
 #include "estimator/io/point_fields.hpp"
 #include "estimator/io/point_times.hpp"
@@ -22,87 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool parse_stamp(std::string_view w, common::Timestamp& t) {
-  const auto [p, ec] = std::from_chars(w.data(), w.data() + w.size(), t);
-  return ec == std::errc() && p == w.data() + w.size();
-}
-
-// One stream's csv: the current head line (stamp and the rest), checked to increase.
-class Stream {
- public:
-  Stream(fs::path csv, int rank) : path_(std::move(csv)), rank_(rank) {
-    if (!fs::exists(path_)) throw std::runtime_error(path_.string() + ": missing (the rig lists this stream)");
-    require_regular_file(path_.string());
-    in_.open(path_, std::ios::binary);
-    if (!in_) throw std::runtime_error(path_.string() + ": missing (the rig lists this stream)");
-    advance();
-  }
-  bool has_head() const { return has_head_; }
-  common::Timestamp stamp() const { return stamp_; }
-  int rank() const { return rank_; }
-  const std::string& rest() const { return rest_; }
-  int line() const { return line_; }
-  const fs::path& path() const { return path_; }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error(path_.string() + ":" + std::to_string(line_) + ": " + what);
-  }
-
-  void advance() {
-    has_head_ = false;
-    std::string text;
-    while (std::getline(in_, text)) {
-      ++line_;
-      if (!text.empty() && text.back() == '\r') text.pop_back();
-      if (text.empty() || text[0] == '#') continue;
-      const auto comma = text.find(',');
-      common::Timestamp t = 0;
-      if (comma == std::string::npos || !parse_stamp(std::string_view(text).substr(0, comma), t))
-        fail("expected 'stamp_ns,...', found '" + text.substr(0, 60) + "'");
-      if (seen_ && t <= stamp_)
-        fail("stamp " + std::to_string(t) + " ns is not after the previous one (" +
-             std::to_string(stamp_) + " ns)");
-      if (!seen_) first_ = t;
-      seen_ = true;
-      stamp_ = t;
-      rest_ = text.substr(comma + 1);
-      has_head_ = true;
-      return;
-    }
-    if (in_.bad()) throw std::runtime_error(path_.string() + ": read error");
-  }
-  std::optional<common::Timestamp> first() const {
-    return seen_ ? std::optional<common::Timestamp>(first_) : std::nullopt;
-  }
-
- private:
-  fs::path path_;
-  int rank_;
-  std::ifstream in_;
-  int line_ = 0;
-  bool has_head_ = false, seen_ = false;
-  common::Timestamp stamp_ = 0, first_ = 0;
-  std::string rest_;
-};
-
-// The last stamp of a csv (for time_span), read from its tail.
-std::optional<common::Timestamp> last_stamp(const fs::path& csv) {
-  const std::string text = read_file(csv.string());
-  std::size_t end = text.size();
-  while (end > 0) {
-    const std::size_t start = text.rfind('\n', end - 1) == std::string::npos
-                                  ? 0 : text.rfind('\n', end - 1) + 1;
-    const std::string_view line(text.data() + start, end - start);
-    const auto comma = line.find(',');
-    common::Timestamp t = 0;
-    if (!line.empty() && line[0] != '#' && comma != std::string_view::npos &&
-        parse_stamp(line.substr(0, comma), t))
-      return t;
-    if (start == 0) break;
-    end = start - 1;
-  }
-  return std::nullopt;
-}
-
 class FolderSource : public SequenceSource {
  public:
   FolderSource(const std::string& dir, const common::RigParams& rig) : dir_(dir), rig_(rig) {
@@ -112,7 +31,7 @@ class FolderSource : public SequenceSource {
       if (!folder::valid_id(cam.id))
         throw std::runtime_error(dir + ": camera id '" + cam.id + "' cannot name a folder");
     streams_.emplace_back(dir_ / folder::kImuFile, 0);
-    streams_.emplace_back(dir_ / folder::kLidarDir / folder::kIndexFile, 1);
+    if (rig_.lidar.present) streams_.emplace_back(dir_ / folder::kLidarDir / folder::kIndexFile, 1);
     for (std::size_t i = 0; i < rig_.cameras.size(); ++i)
       streams_.emplace_back(dir_ / folder::camera_dir(rig_.cameras[i].id) / folder::kIndexFile,
                             2 + static_cast<int>(i));
@@ -120,9 +39,7 @@ class FolderSource : public SequenceSource {
   }
 
   std::optional<Measurement> next() override {
-    Stream* best = nullptr;
-    for (auto& s : streams_)
-      if (s.has_head() && (!best || s.stamp() < best->stamp())) best = &s;  // ties: lower rank
+    CsvStream* best = earliest_head(streams_);
     if (!best) return std::nullopt;
     Measurement m = load(*best);
     best->advance();
@@ -133,18 +50,11 @@ class FolderSource : public SequenceSource {
   SourceStats stats() const override { return stats_; }
 
   std::pair<common::Timestamp, common::Timestamp> time_span() const override {
-    std::optional<common::Timestamp> lo, hi;
-    for (const auto& s : streams_) {
-      const auto f = s.first();
-      if (f && (!lo || *f < *lo)) lo = f;
-      const auto l = last_stamp(s.path());
-      if (l && (!hi || *l > *hi)) hi = l;
-    }
-    return lo && hi ? std::make_pair(*lo, *hi) : std::make_pair(common::Timestamp{0}, common::Timestamp{0});
+    return csv_time_span(streams_);
   }
 
  private:
-  Measurement load(const Stream& s) {
+  Measurement load(const CsvStream& s) {
     if (s.rank() == 0) return load_imu(s);
     const std::string& name = s.rest();
     if (name.empty() || name.find('/') != std::string::npos || name.find(',') != std::string::npos)
@@ -154,21 +64,8 @@ class FolderSource : public SequenceSource {
     return load_image(s, file);
   }
 
-  Measurement load_imu(const Stream& s) {
-    std::vector<std::string_view> cols;
-    std::string_view rest = s.rest();
-    for (std::size_t pos = 0; pos <= rest.size();) {
-      const auto c = rest.find(',', pos);
-      cols.push_back(rest.substr(pos, c == std::string_view::npos ? std::string_view::npos : c - pos));
-      if (c == std::string_view::npos) break;
-      pos = c + 1;
-    }
-    double v[6];
-    if (cols.size() != 6) s.fail("expected 7 columns (stamp_ns and 6 values), found " +
-                                 std::to_string(cols.size() + 1));
-    for (int k = 0; k < 6; ++k)
-      if (!detail::parse_number(cols[static_cast<std::size_t>(k)], v[k]))
-        s.fail("'" + std::string(cols[static_cast<std::size_t>(k)]) + "' is not a number");
+  Measurement load_imu(const CsvStream& s) {
+    const std::vector<double> v = s.numbers(6);
     common::ImuSample imu;
     imu.stamp = s.stamp();
     imu.acc = Eigen::Vector3d(v[0], v[1], v[2]);
@@ -177,7 +74,7 @@ class FolderSource : public SequenceSource {
     return imu;
   }
 
-  Measurement load_scan(const Stream& s, const fs::path& file) {
+  Measurement load_scan(const CsvStream& s, const fs::path& file) {
     PointCloudData cloud = read_pcd(file.string());
     const auto& lidar = rig_.lidar;
     // A missing field is derived only where the rig says the sensor has none (issue #16).
@@ -198,25 +95,9 @@ class FolderSource : public SequenceSource {
     return scan;
   }
 
-  Measurement load_image(const Stream& s, const fs::path& file) {
-    const std::string bytes = read_file(file.string());
-    GreyImage g;
-    try {
-      g = decode_grey(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
-    } catch (const std::runtime_error& e) {
-      throw std::runtime_error(file.string() + ": " + e.what());
-    }
+  Measurement load_image(const CsvStream& s, const fs::path& file) {
     const auto& cam = rig_.cameras[static_cast<std::size_t>(s.rank() - 2)];
-    if (g.width != cam.width || g.height != cam.height)
-      throw std::runtime_error(file.string() + ": image is " + std::to_string(g.width) + "x" +
-                               std::to_string(g.height) + ", the rig says camera " + cam.id +
-                               " is " + std::to_string(cam.width) + "x" + std::to_string(cam.height));
-    common::CameraImage img;
-    img.camera_id = cam.id;
-    img.stamp = s.stamp();
-    img.width = g.width;
-    img.height = g.height;
-    img.pixels = std::move(g.pixels);
+    common::CameraImage img = read_camera_image_file(file.string(), cam, s.stamp());
     ++stats_.camera_images;
     return img;
   }
@@ -244,7 +125,7 @@ class FolderSource : public SequenceSource {
 
   fs::path dir_;
   common::RigParams rig_;
-  std::vector<Stream> streams_;
+  std::vector<CsvStream> streams_;
   SourceStats stats_;
 };
 

@@ -36,14 +36,9 @@ Eigen::Isometry3d T_cam_imu(const YAML::Node& cam, const Context& ctx) {
     if (!rows[r].IsSequence() || rows[r].size() != 4) ctx.fail("T_cam_imu", "expected 4 numbers a row");
     for (int c = 0; c < 4; ++c) m(r, c) = rows[r][c].as<double>();
   }
-  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-  // Kalibr prints about 8 significant digits: orthonormal to that, then re-orthonormalized.
-  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0.0)
-    ctx.fail("T_cam_imu", "rotation is not orthonormal");
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
-  T.translation() = m.topRightCorner<3, 1>();
-  return T;
+  const auto T = rigid_transform_from(m);
+  if (!T) ctx.fail("T_cam_imu", "rotation is not orthonormal");
+  return *T;
 }
 
 common::CameraParams camera(const YAML::Node& cam, const Context& ctx) {
@@ -69,6 +64,17 @@ common::CameraParams camera(const YAML::Node& cam, const Context& ctx) {
 }
 
 }  // namespace
+
+std::optional<Eigen::Isometry3d> rigid_transform_from(const Eigen::Matrix4d& m) {
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!m.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0.0)
+    return std::nullopt;
+  if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) return std::nullopt;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(R).normalized().toRotationMatrix();
+  T.translation() = m.topRightCorner<3, 1>();
+  return T;
+}
 
 std::vector<common::CameraParams> parse_kalibr_camchain(const std::string& text,
                                                         const std::string& source_name) {

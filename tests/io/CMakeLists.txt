@@ -41,3 +41,8 @@ add_dependencies(emvlio_io_fuzz_regression_cli_tests emvlio)
 emvlio_add_test(emvlio_io_confinement_tests
   SOURCES dataset_confinement_test.cpp
   LIBS emvlio_io)
+# The ASL / EuRoC reader on the real micro sequence (skips without ../shared), OpenCV as the
+# oracle of the rig it builds.
+emvlio_add_test(emvlio_io_asl_tests
+  SOURCES asl_reader_test.cpp
+  LIBS emvlio_io emvlio_vision opencv_calib3d opencv_core)
