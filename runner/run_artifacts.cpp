@@ -71,11 +71,16 @@ nlohmann::json counters_json(const odometry::OdometryCounters& c) {
           {"reinitializations", c.reinitializations},
           {"vio_initializations", c.vio_initializations},
           {"vio_sfm_initializations", c.vio_sfm_initializations},
+          {"vio_static_initializations", c.vio_static_initializations},
+          {"vio_stationary_frame_sets", c.vio_stationary_frame_sets},
           {"vio_resets", c.vio_resets},
           {"scans_vio_guess", c.scans_vio_guess},
           {"vio_guess_fraction", c.scans_processed ? static_cast<double>(c.scans_vio_guess) / c.scans_processed : 0.0},
           {"static_initialization", c.static_initialization},
-          {"lio_started_from_vio", c.lio_started_from_vio}};
+          {"lio_started_from_vio", c.lio_started_from_vio},
+          {"lidar_outages", c.lidar_outages},
+          {"outage_frame_sets", c.outage_frame_sets},
+          {"lio_handbacks_from_vio", c.lio_handbacks_from_vio}};
 }
 
 // Per-scan sizes and search effort, summarized (search effort over the matched scans).

@@ -84,6 +84,10 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   const bool span_known = span.second > span.first;
   common::Timestamp first = 0, last = 0;  // of the measurements
   bool any = false;
+  // Without a LiDAR the VIO's poses are the trajectory (issue #21).
+  const bool lidar = source.rig().lidar.present;
+  // After one measurement: its scans' poses, then the VIO's (the bridge of a LiDAR outage is
+  // later than any scan of the same call), then the observer.
   auto consume = [&](const std::vector<odometry::ScanReport>& done) {
     for (const auto& r : done) {
       out.trajectory.push_back({r.stamp, r.T_world_imu});
@@ -91,9 +95,14 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
       out.per_scan.add(row);
       if (scans) scans->add(row);
     }
-    if (done.empty() || !observer) return;
+    const auto poses = odo.take_vio_poses();
+    out.vio_trajectory.insert(out.vio_trajectory.end(), poses.begin(), poses.end());
+    const auto bridge = odo.take_bridge_poses();
+    out.trajectory.insert(out.trajectory.end(), bridge.begin(), bridge.end());
+    const bool vio_trajectory_poses = !bridge.empty() || (!lidar && !poses.empty());
+    if ((done.empty() && !vio_trajectory_poses) || !observer) return;
     RunProgress p;
-    p.scans = odo.counters().scans_processed;
+    p.scans = lidar ? odo.counters().scans_processed : static_cast<std::int64_t>(out.vio_trajectory.size());
     p.sensor_time_s = common::to_seconds(last - first);
     p.fraction = span_known ? static_cast<double>(last - span.first) / static_cast<double>(span.second - span.first) : 0.0;
     p.estimator_wall_s = out.estimator_wall_s;
@@ -111,10 +120,9 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
     last = std::max(last, stamp);
     if (observer) observer->before_measurement(stamp);
     consume(timed(out, [&] { return std::visit([&odo](const auto& x) { return odo.process(x); }, *m); }));
-    for (const auto& p : odo.take_vio_poses()) out.vio_trajectory.push_back(p);
   }
   consume(timed(out, [&] { return odo.finish(); }));
-  for (const auto& p : odo.take_vio_poses()) out.vio_trajectory.push_back(p);
+  if (!lidar) out.trajectory = out.vio_trajectory;
   out.estimator_cpu_s += 1e-3 * (odo.map_worker_cpu_ms() + odo.frontend_worker_cpu_ms());
   out.stages = odo.stage_stats().summaries();
   out.counters = odo.counters();

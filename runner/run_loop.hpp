@@ -39,7 +39,7 @@ struct ScanRow {
 ScanRow row_of(const odometry::ScanReport& report);
 
 struct RunProgress {
-  std::int64_t scans = 0;         // processed so far
+  std::int64_t scans = 0;         // processed so far (without a LiDAR: VIO poses so far)
   double sensor_time_s = 0.0;     // since the first measurement
   double fraction = 0.0;          // of the input's span (0 when the span is unknown)
   double estimator_wall_s = 0.0;  // inside the estimator so far
@@ -74,7 +74,8 @@ class RunObserver {
   virtual ~RunObserver() = default;
   // Before each measurement is fed (pacing, cancellation: throw to stop the run).
   virtual void before_measurement(common::Timestamp /*stamp*/) {}
-  // After a measurement that completed scans: their reports, in time order.
+  // After a measurement that completed scans: their reports, in time order. After one that
+  // gave the trajectory VIO poses (a run without a LiDAR, or a LiDAR outage), with no reports.
   virtual void on_scans(const std::vector<odometry::ScanReport>& /*reports*/,
                         const odometry::Odometry& /*odometry*/, const RunProgress& /*progress*/) {}
 };

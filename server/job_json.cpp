@@ -102,6 +102,7 @@ json cameras_json(const std::vector<odometry::CameraHealth>& cameras) {
 
 json vio_json(const odometry::VioStatus& v) {
   return {{"state", v.state}, {"initializations", v.initializations}, {"sfm_initializations", v.sfm_initializations},
+          {"static_initializations", v.static_initializations},
           {"resets", v.resets}, {"features", v.features}, {"last_failure", v.last_failure}};
 }
 
@@ -110,6 +111,7 @@ odometry::VioStatus vio_from_json(const json& j) {
   v.state = j.value("state", std::string("off"));
   v.initializations = j.value("initializations", std::int64_t{0});
   v.sfm_initializations = j.value("sfm_initializations", std::int64_t{0});
+  v.static_initializations = j.value("static_initializations", std::int64_t{0});
   v.resets = j.value("resets", std::int64_t{0});
   v.features = j.value("features", 0);
   v.last_failure = j.value("last_failure", std::string());

@@ -77,6 +77,49 @@ struct PoseFactor {
   }
 };
 
+// Zero velocity (a ZUPT) on a speed-bias block: r = v_world / sigma.
+struct ZeroVelocityFactor {
+  double inverse_sigma = 1.0;
+
+  template <class T>
+  bool operator()(const T* sb, T* residual) const {
+    for (int k = 0; k < 3; ++k) residual[k] = sb[k] * T(inverse_sigma);
+    return true;
+  }
+};
+
+// No motion between two poses (a ZUPT run of frame sets): r = (p_j - p_i, Log(q_i^-1 q_j)),
+// each part divided by its sigma.
+struct ZeroMotionFactor {
+  double inverse_sigma_p = 1.0, inverse_sigma_q = 1.0;
+
+  template <class T>
+  bool operator()(const T* pose_i, const T* pose_j, T* residual) const {
+    Eigen::Map<const Eigen::Matrix<T, 3, 1>> pi(pose_i), pj(pose_j);
+    Eigen::Map<const Eigen::Quaternion<T>> qi(pose_i + 3), qj(pose_j + 3);
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
+    r.template head<3>() = (pj - pi) * T(inverse_sigma_p);
+    r.template tail<3>() = quat_log_t(Eigen::Quaternion<T>(qi.conjugate() * qj)) * T(inverse_sigma_q);
+    return true;
+  }
+};
+
+// The biases' random walk alone, b_j - b_i, each part divided by its sigma (random walk
+// density times the square root of the interval): what links two states when the IMU's
+// integration is not used between them (a held ZUPT run).
+struct BiasContinuityFactor {
+  double inverse_sigma_acc = 1.0, inverse_sigma_gyro = 1.0;
+
+  template <class T>
+  bool operator()(const T* sb_i, const T* sb_j, T* residual) const {
+    for (int k = 0; k < 3; ++k) {
+      residual[k] = (sb_j[3 + k] - sb_i[3 + k]) * T(inverse_sigma_acc);
+      residual[3 + k] = (sb_j[6 + k] - sb_i[6 + k]) * T(inverse_sigma_gyro);
+    }
+    return true;
+  }
+};
+
 // IMU preintegration between states i and j (Forster 2017 eq. (45) with the first-order bias
 // update of eq. (44)) plus the bias random walk b_j - b_i. Residual order
 // (rotation, velocity, position, b_acc, b_gyro), whitened by sqrt_info.

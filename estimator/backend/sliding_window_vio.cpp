@@ -1,5 +1,6 @@
 #include "estimator/backend/sliding_window_vio.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "estimator/backend/factors.hpp"
 #include "estimator/backend/marginalization.hpp"
 #include "estimator/backend/reprojection_factor.hpp"
+#include "estimator/backend/vio_costs.hpp"
 #include "estimator/backend/vio_features.hpp"
 #include "estimator/backend/window_state.hpp"
 
@@ -21,12 +23,12 @@ namespace {
 struct Node : StateBlocks {
   std::int64_t serial = 0;
   bool keyframe = false;
+  bool stationary = false;        // a zero-velocity factor holds sb's velocity
+  // A zero-motion factor holds the pose to the previous node's, in place of the IMU factor
+  // (at rest a vibrating IMU's integration drifts; its biases follow their random walk).
+  bool held = false;
   std::optional<ImuFactor> edge;  // from the previous state; none on the first
 };
-
-ceres::CostFunction* imu_cost(const ImuFactor& f) {
-  return new ceres::AutoDiffCostFunction<ImuFactor, 15, 7, 9, 7, 9>(new ImuFactor(f));
-}
 
 }  // namespace
 
@@ -41,6 +43,7 @@ struct SlidingWindowVio::Impl {
   common::NavState newest;
   std::int64_t next_serial = 0;
   PoseManifold manifold;
+  bool still_since_keyframe = false;  // the newest keyframe and every frame set since were stationary
 
   Node* node_by_serial(std::int64_t serial) const {
     for (const auto& n : nodes)
@@ -73,6 +76,14 @@ struct SlidingWindowVio::Impl {
   void marginalize_oldest();
   void reanchor_oldest_tracks(const Node& oldest);
   std::vector<BlockSpec> node_blocks(const std::vector<double*>& touched) const;
+
+  // What links node n to the node before it: the IMU factor, or for a held node the zero
+  // motion and the biases' random walk. Each with the blocks it reads.
+  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> motion_terms(Node& prev, Node& n) const {
+    if (!n.held) return {{imu_cost(*n.edge), {prev.pose, prev.sb, n.pose, n.sb}}};
+    return {{zero_motion_cost(params.zupt), {prev.pose, n.pose}},
+            {bias_continuity_cost(imu, n.edge->dt), {prev.sb, n.sb}}};
+  }
 };
 
 Node& SlidingWindowVio::Impl::push_node(const common::NavState& state, bool keyframe) {
@@ -133,6 +144,7 @@ void SlidingWindowVio::Impl::initialize_depths() {
                                                params.min_depth_m, params.max_depth_m)
                             : std::nullopt;
       t.inverse_depth = lambda ? *lambda : 1.0 / params.init_depth_m;
+      t.depth_guessed = !lambda;
     }
     t.estimated = true;
   }
@@ -155,6 +167,8 @@ void SlidingWindowVio::Impl::add_visual_terms(FeatureTrack& t, ceres::Problem& p
     problem.AddResidualBlock(
         new InverseDepthPrior(t.anchor().depth_m, params.lidar_depth_relative_sigma * t.anchor().depth_m), nullptr,
         lambda);
+  else if (t.depth_guessed && params.guessed_inverse_depth_sigma > 0)
+    problem.AddResidualBlock(guessed_depth_cost(params.init_depth_m, params.guessed_inverse_depth_sigma), nullptr, lambda);
 }
 
 void SlidingWindowVio::Impl::solve(VioResult& result) {
@@ -165,10 +179,9 @@ void SlidingWindowVio::Impl::solve(VioResult& result) {
     Node& n = *nodes[k];
     problem.AddParameterBlock(n.pose, 7, &manifold);
     problem.AddParameterBlock(n.sb, 9);
-    if (k > 0) {
-      Node& prev = *nodes[k - 1];
-      problem.AddResidualBlock(imu_cost(*n.edge), nullptr, prev.pose, prev.sb, n.pose, n.sb);
-    }
+    if (k > 0)
+      for (auto& [cost, blocks] : motion_terms(*nodes[k - 1], n)) problem.AddResidualBlock(cost, nullptr, blocks);
+    if (n.stationary) problem.AddResidualBlock(zero_velocity_cost(params.zupt.velocity_sigma_mps), nullptr, n.sb);
   }
   problem.AddResidualBlock(new LinearPriorCost(prior), nullptr, prior.parameter_blocks());
   ceres::LossFunction* loss = new ceres::HuberLoss(params.huber_sigmas);  // shared: Ceres deletes it once
@@ -281,7 +294,8 @@ void SlidingWindowVio::Impl::marginalize_oldest() {
     terms.push_back({c, loss, std::move(blocks)});
   };
   add(new LinearPriorCost(prior), nullptr, prior.parameter_blocks());
-  add(imu_cost(*x1.edge), nullptr, {x0.pose, x0.sb, x1.pose, x1.sb});
+  for (auto& [cost, blocks] : motion_terms(x0, x1)) add(cost, nullptr, blocks);
+  if (x0.stationary) add(zero_velocity_cost(params.zupt.velocity_sigma_mps), nullptr, {x0.sb});
   std::vector<BlockSpec> marginalized = x0.blocks();
   for (auto& [id, t] : book.tracks()) {
     if (!usable(t) || t.anchor().node != x0.serial) continue;
@@ -319,6 +333,8 @@ void SlidingWindowVio::initialize(const common::NavState& state, const VioFrame&
   reset();
   Impl& m = *impl_;
   Node& n = m.push_node(state, true);
+  n.stationary = frame.stationary;
+  m.still_since_keyframe = frame.stationary;
   m.add_observations(n, frame);
   m.prior = diagonal_prior(n.blocks(), m.params.init.inverse_sigmas());
   m.newest = load(n);
@@ -337,6 +353,7 @@ VioResult SlidingWindowVio::initialize_window(const std::vector<common::NavState
     n.edge.emplace(pre[k - 1], m.g);
     m.add_observations(n, frames[k]);
   }
+  m.still_since_keyframe = false;
   m.initialize_depths();
   VioResult r;
   r.keyframe = true;
@@ -356,6 +373,7 @@ void SlidingWindowVio::reset() {
   impl_->nodes.clear();
   impl_->book.clear();
   impl_->prior = LinearPrior{};
+  impl_->still_since_keyframe = false;
 }
 
 VioResult SlidingWindowVio::add_frame(const VioFrame& frame, const imu::Preintegration& pre) {
@@ -366,9 +384,12 @@ VioResult SlidingWindowVio::add_frame(const VioFrame& frame, const imu::Preinteg
   common::NavState predicted = pre.predict(load(kf), load(kf).bias, m.g);
   predicted.stamp = frame.stamp;
   Node& now = m.push_node(predicted, false);
+  now.stationary = frame.stationary;
   now.edge.emplace(pre, m.g);
   const KeyframeDecision decision = m.decide(frame, now);
   now.keyframe = decision.keyframe;
+  now.held = frame.stationary && m.still_since_keyframe;  // nodes[size - 2] is the newest keyframe
+  m.still_since_keyframe = now.keyframe ? frame.stationary : m.still_since_keyframe && frame.stationary;
   m.add_observations(now, frame);
   m.initialize_depths();
   VioResult r;

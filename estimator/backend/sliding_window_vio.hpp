@@ -42,6 +42,9 @@ struct VisualObservation {
 struct VioFrame {
   common::Timestamp stamp = 0;  // IMU clock
   std::vector<VisualObservation> observations;
+  // The platform rests (the caller's ZUPT decision): the state's velocity is held at zero
+  // with params.zupt.velocity_sigma_mps.
+  bool stationary = false;
 };
 
 struct VioResult {

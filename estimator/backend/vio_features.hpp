@@ -24,6 +24,7 @@ struct FeatureTrack {
   std::vector<TrackObservation> observations;  // window order; [0] is the anchor
   double inverse_depth = 0.0;                  // along observations[0].bearing; valid when estimated
   bool estimated = false;
+  bool depth_guessed = false;  // neither LiDAR nor triangulation gave it: init_depth_m, weakly held
   const TrackObservation& anchor() const { return observations.front(); }
   const TrackObservation* at(std::int64_t node) const;
 };

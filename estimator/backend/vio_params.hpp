@@ -61,6 +61,38 @@ struct VioLioCheckParams {
   }
 };
 
+// Zero-velocity updates (OpenVINS's ZUPT): a frame set whose features stand still, taken while
+// the gyro is quiet and the VIO's speed is low, holds its state's velocity at zero. At rest the
+// features have no parallax, so without it nothing but the IMU holds the position (EuRoC's
+// first seconds, on a vibrating MAV); with it, the accelerometer bias is observable there.
+enum class ZuptWhen { kNever, kWithoutLidar, kAlways };
+inline const common::ChoiceNames<ZuptWhen> kZuptWhenNames = {
+    {"never", ZuptWhen::kNever}, {"without_lidar", ZuptWhen::kWithoutLidar}, {"always", ZuptWhen::kAlways}};
+
+struct ZuptParams {
+  ZuptWhen when = ZuptWhen::kWithoutLidar;
+  double max_median_motion_px = 0.5;  // median feature motion since the previous frame set
+  int min_features = 20;              // tracked from the previous frame set, to judge it
+  double max_rotation_rate_rad_s = 0.05;  // mean gyro, bias removed, since the previous frame set
+  double max_speed_mps = 0.3;         // the VIO's newest estimate
+  double velocity_sigma_mps = 0.001;
+  // A run of stationary frame sets since a stationary keyframe also holds the pose there.
+  double position_sigma_m = 0.001;
+  double rotation_sigma_rad = 0.001;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("when", when, kZuptWhenNames);
+    v.field("max_median_motion_px", max_median_motion_px, common::Limits<double>{0.0, 100.0});
+    v.field("min_features", min_features, common::Limits<int>{1, 100000});
+    v.field("max_rotation_rate_rad_s", max_rotation_rate_rad_s, common::Limits<double>{0.0, 10.0});
+    v.field("max_speed_mps", max_speed_mps, common::Limits<double>{0.0, 100.0});
+    v.field("velocity_sigma_mps", velocity_sigma_mps, common::Limits<double>{1e-6, 10.0});
+    v.field("position_sigma_m", position_sigma_m, common::Limits<double>{1e-6, 10.0});
+    v.field("rotation_sigma_rad", rotation_sigma_rad, common::Limits<double>{1e-6, 10.0});
+  }
+};
+
 struct VioParams {
   bool enabled = true;          // with cameras; false keeps the frontend but no estimator
   int window_size = 10;         // keyframes kept, plus the newest frame
@@ -73,6 +105,8 @@ struct VioParams {
   double outlier_px = 3.0;      // a feature whose mean reprojection error exceeds this is dropped
   int min_observations = 2;     // keyframes (window nodes) seeing a feature before it is used
   double init_depth_m = 5.0;    // depth of a feature that cannot be triangulated yet
+  // Sigma [1/m] of a weak prior holding such a depth's inverse at 1 / init_depth_m (0: none).
+  double guessed_inverse_depth_sigma = 1.0;
   double min_depth_m = 0.1;
   double max_depth_m = 200.0;
   double min_triangulation_angle_deg = 0.5;  // below: the triangulated depth is not trusted
@@ -90,6 +124,7 @@ struct VioParams {
   VioInitSource init_from = VioInitSource::kAuto;
   SfmInitParams sfm;
   VioLioCheckParams lio_check;
+  ZuptParams zupt;
 
   template <class V>
   void visit(V& v) {
@@ -102,6 +137,7 @@ struct VioParams {
     v.field("outlier_px", outlier_px, common::Limits<double>{0.1, 1000.0});
     v.field("min_observations", min_observations, common::Limits<int>{2, 50});
     v.field("init_depth_m", init_depth_m, common::Limits<double>{0.01, 1000.0});
+    v.field("guessed_inverse_depth_sigma", guessed_inverse_depth_sigma, common::Limits<double>{0.0, 1000.0});
     v.field("min_depth_m", min_depth_m, common::Limits<double>{0.001, 100.0});
     v.field("max_depth_m", max_depth_m, common::Limits<double>{0.1, 10000.0});
     v.field("min_triangulation_angle_deg", min_triangulation_angle_deg, common::Limits<double>{0.0, 45.0});
@@ -114,6 +150,7 @@ struct VioParams {
     v.choice("init_from", init_from, kVioInitSourceNames);
     v.section("sfm", sfm);
     v.section("lio_check", lio_check);
+    v.section("zupt", zupt);
   }
 };
 

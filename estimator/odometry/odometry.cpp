@@ -63,6 +63,7 @@ Odometry::Odometry(const EstimatorParams& params, const common::RigParams& rig,
                    std::vector<common::CameraParams> cameras)
     : params_(params),
       gravity_mps2_(rig.imu.gravity_mps2),
+      lidar_present_(rig.lidar.present),
       cameras_(std::move(cameras)),
       lio_(params, rig),
       health_monitor_(params.lio.health),
@@ -70,7 +71,7 @@ Odometry::Odometry(const EstimatorParams& params, const common::RigParams& rig,
       T_imu_lidar_(rig.lidar.T_imu_lidar) {
   if (!cameras_.empty()) visual_ = std::make_unique<VisualStage>(params.vision, cameras_);
   if (visual_ && params.vio.enabled) {
-    vio_ = std::make_unique<VioStage>(params.vio, rig.imu, cameras_);
+    vio_ = std::make_unique<VioStage>(params.vio, rig.imu, cameras_, params.lio.init);
     visual_->keep_completed(true);
   }
   vio_guess_provider_.odometry = this;
@@ -112,10 +113,16 @@ void Odometry::run_vio() {
   for (const vision::FrameSetResult& set : visual_->take_completed()) {
     const common::Timestamp t = visual_->imu_time(set);
     const Stopwatch watch;
-    const bool solved = vio_->add(set, t, sync_.imu(), lio_state_at(t));
+    const bool solved = vio_->add(set, t, sync_.imu(), lio_state_at(t), !lidar_present_);
     if (!solved) continue;
     record_.add_stage_time("vio", watch.ms());
     vio_poses_.push_back({t, vio_->estimator().newest().T_world_imu()});
+    if (!lidar_present_) {
+      record_.add_vio_pose(vio_poses_.back());
+      sync_.drop_imu_before(t - common::from_seconds(1.0 + params_.vio.keyframe.max_interval_s));
+    } else {
+      bridge_outage(t);
+    }
   }
   copy_vio_counters();
 }
@@ -124,6 +131,8 @@ void Odometry::copy_vio_counters() {
   OdometryCounters& c = record_.counters();
   c.vio_initializations = vio_->counters().initializations;
   c.vio_sfm_initializations = vio_->counters().sfm_initializations;
+  c.vio_static_initializations = vio_->counters().static_initializations;
+  c.vio_stationary_frame_sets = vio_->counters().stationary_frame_sets;
   c.vio_resets = vio_->counters().resets;
 }
 
@@ -162,6 +171,49 @@ std::optional<Eigen::Isometry3d> Odometry::pose_at(common::Timestamp t) const {
   return propagated_to(t).T_world_imu();
 }
 
+// A LiDAR outage (no scan for lidar_outage_s while the LIO had tracked): the VIO's pose at t
+// continues the trajectory in the LIO's world, aligned where the outage began (the LIO's last
+// state and the VIO's pose at its stamp). Nothing when the VIO did not track then.
+void Odometry::bridge_outage(common::Timestamp t) {
+  if (!initialized_ || health_ == Health::kFailed ||
+      common::to_seconds(t - state_.stamp) <= params_.lio.health.lidar_outage_s)
+    return;
+  if (!in_outage_) {
+    const auto then = vio_->pose_at(state_.stamp, sync_.imu());
+    if (!then) return;
+    T_lio_vio_ = state_.T_world_imu() * then->inverse();
+    in_outage_ = true;
+    ++record_.counters().lidar_outages;
+  }
+  bridge_poses_.push_back({t, T_lio_vio_ * vio_->estimator().newest().T_world_imu()});
+  record_.add_vio_pose(bridge_poses_.back());
+  ++record_.counters().outage_frame_sets;
+}
+
+// The first scan after an outage: the LIO goes on from the VIO's state at the scan's start
+// (moved into the LIO's world), not from an IMU prediction over the whole outage. If the VIO
+// lost track meanwhile, the LIO's own prediction and health decide.
+void Odometry::hand_back_from_vio(common::Timestamp scan_start) {
+  in_outage_ = false;
+  const auto s = vio_ ? vio_->state_at(scan_start, sync_.imu()) : std::nullopt;
+  if (!s) return;
+  const Eigen::Quaterniond R(T_lio_vio_.linear());
+  common::NavState moved = *s;
+  moved.q_world_imu = (R * s->q_world_imu).normalized();
+  moved.p_world_imu = T_lio_vio_ * s->p_world_imu;
+  moved.v_world = R * s->v_world;
+  state_ = moved;
+  lio_.restart(state_);
+  handing_back_ = true;
+  ++record_.counters().lio_handbacks_from_vio;
+}
+
+Health Odometry::vio_only_health() const {
+  if (!vio_) return Health::kInitializing;
+  if (vio_->healthy()) return Health::kOk;
+  return vio_->counters().resets > 0 ? Health::kReinitializing : Health::kInitializing;
+}
+
 std::vector<CameraRunStats> Odometry::camera_stats() const {
   return visual_ ? visual_->stats() : std::vector<CameraRunStats>{};
 }
@@ -172,6 +224,7 @@ std::vector<ScanReport> Odometry::drain(bool force) {
     if (health_ == Health::kFailed) {
       ++record_.counters().scans_after_failure;
     } else if (initialized_ || try_initialize(scan->scan)) {
+      if (in_outage_) hand_back_from_vio(scan->scan.stamp);
       done.push_back(process_scan(*scan));
       record_.add(done.back());
       if (visual_) visual_->add_scan(lio_.deskewed(), done.back().T_world_imu * T_imu_lidar_);
@@ -227,6 +280,15 @@ ScanReport Odometry::process_scan(const TimedScan& scan) {
   if (r.match) count_verdict(r.match->status);
   if (r.first_scan) {
     state_ = r.predicted;
+    health_ = Health::kOk;
+  } else if (std::exchange(handing_back_, false) && r.verdict.trusted) {
+    // The first scan after an outage: its match corrects what the VIO drifted alone. The
+    // smoother restarts at the matched pose with the VIO's velocity and biases (carried to the
+    // scan end), rather than fusing the correction into a velocity.
+    state_ = r.predicted;
+    state_.q_world_imu = Eigen::Quaterniond(r.measured.linear()).normalized();
+    state_.p_world_imu = r.measured.translation();
+    lio_.restart(state_);
     health_ = Health::kOk;
   } else {
     apply(health_monitor_.assess(r.verdict.trusted, r.smoother->diverged, r.smoother->reason), r,
@@ -313,7 +375,7 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   s->version = record_.version();
   s->stamp = record_.newest_stamp();
   s->scans_processed = record_.counters().scans_processed;
-  s->health = health_;
+  s->health = health();  // degraded during a LiDAR outage
   s->state = state_;
   if (params_.lio.snapshot.keep_trajectory) s->trajectory = record_.trajectory().poses();
   s->keyframes = record_.keyframes().poses();

@@ -52,6 +52,10 @@ class Odometry {
   // The VIO's poses (T_world_imu at each solved frame set) since the last call, in time order
   // (empty without the VIO): the run layer writes them as vio_trajectory.tum.
   std::vector<common::StampedPose> take_vio_poses() { return std::exchange(vio_poses_, {}); }
+  // Poses the trajectory gets between scans during a LiDAR outage (lio.health.lidar_outage_s
+  // without a scan while the VIO tracks): the VIO's, moved into the LIO's world with the
+  // offset of the two at the last scan; in time order, since the last call.
+  std::vector<common::StampedPose> take_bridge_poses() { return std::exchange(bridge_poses_, {}); }
   // The VIO's resets by reason (empty without the VIO).
   std::map<std::string, std::int64_t> vio_resets_by_reason() const {
     return vio_ ? vio_->counters().resets_by_reason : std::map<std::string, std::int64_t>{};
@@ -59,7 +63,13 @@ class Odometry {
 
   void set_initial_guess_provider(InitialGuessProvider* provider) { guess_provider_ = provider; }
 
-  Health health() const { return health_; }
+  // With a LiDAR, the LIO's health. Without one (the VIO alone): initializing until the VIO
+  // solves a frame set, ok while it does, reinitializing after it failed until it does again.
+  // During a LiDAR outage bridged by the VIO: degraded.
+  Health health() const {
+    if (!lidar_present_) return vio_only_health();
+    return in_outage_ && health_ == Health::kOk ? Health::kDegraded : health_;
+  }
   // Why the estimator gave up ("" unless health() is failed).
   const std::string& failure() const { return failure_; }
   const StageStats& stage_stats() const { return record_.stage_stats(); }
@@ -97,6 +107,9 @@ class Odometry {
   std::optional<common::NavState> lio_state_at(common::Timestamp t) const;
   common::NavState propagated_to(common::Timestamp t) const;
   std::optional<Eigen::Isometry3d> vio_guess(common::Timestamp scan_end) const;
+  Health vio_only_health() const;
+  void bridge_outage(common::Timestamp t);
+  void hand_back_from_vio(common::Timestamp scan_start);
 
   // The VIO as the LIO's initial-guess provider (when the host sets none).
   struct VioGuess : InitialGuessProvider {
@@ -108,6 +121,7 @@ class Odometry {
 
   EstimatorParams params_;
   double gravity_mps2_;
+  bool lidar_present_;
   std::vector<common::CameraParams> cameras_;
   MeasurementSync sync_;
   LioPipeline lio_;
@@ -119,6 +133,10 @@ class Odometry {
   std::unique_ptr<VioStage> vio_;        // only with cameras and vio.enabled
   VioGuess vio_guess_provider_;
   std::vector<common::StampedPose> vio_poses_;
+  std::vector<common::StampedPose> bridge_poses_;
+  bool in_outage_ = false;
+  bool handing_back_ = false;  // the next scan is the first after an outage
+  Eigen::Isometry3d T_lio_vio_ = Eigen::Isometry3d::Identity();  // LIO world <- VIO world, during an outage
 
   bool initialized_ = false;
   Health health_ = Health::kInitializing;

@@ -14,9 +14,14 @@ struct HealthParams {
   // The estimator gives up (health failed, later scans are not processed) when it must
   // re-initialize again after this many re-initializations without one trusted scan between.
   int max_reinitializations_without_recovery = 3;
+  // No scan for this long while the VIO tracks is a LiDAR outage (issue #21): the VIO's poses,
+  // moved into the LIO's world, continue the trajectory, health is degraded, and the first
+  // scan after it starts the LIO from the VIO's state [s].
+  double lidar_outage_s = 0.3;
 
   template <class V>
   void visit(V& v) {
+    v.field("lidar_outage_s", lidar_outage_s, common::Limits<double>{0.01, 3600.0});
     v.field("max_consecutive_bad_scans", max_consecutive_bad_scans, common::Limits<int>{1, 100000});
     v.field("max_correction_m", max_correction_m, common::Limits<double>{0.01, 1000.0});
     v.field("max_correction_rad", max_correction_rad, common::Limits<double>{0.001, 3.15});

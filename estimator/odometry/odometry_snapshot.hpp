@@ -51,6 +51,7 @@ struct VioStatus {
   std::int64_t resets = 0;
   int features = 0;                      // used in the newest solve, over all cameras
   std::string last_failure;              // why the newest reset happened
+  std::int64_t static_initializations = 0;  // of the initializations, from a resting IMU (no LiDAR)
 };
 
 struct OdometrySnapshot {

@@ -83,4 +83,10 @@ void RunRecord::add(const ScanReport& report) {
   ++version_;
 }
 
+void RunRecord::add_vio_pose(const common::StampedPose& pose) {
+  trajectory_.add(pose);
+  newest_stamp_ = pose.stamp;
+  ++version_;
+}
+
 }  // namespace emvlio::odometry

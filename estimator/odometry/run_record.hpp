@@ -66,6 +66,9 @@ class RunRecord {
   explicit RunRecord(const RunRecordParams& params);
   // One processed scan: its stage times into the statistics, its pose into the trajectory.
   void add(const ScanReport& report);
+  // One solved frame set of a run without a LiDAR (the VIO alone): its pose into the
+  // trajectory; scans_processed is not counted.
+  void add_vio_pose(const common::StampedPose& pose);
   // A stage timed outside the scan (the visual frontend, per image).
   void add_stage_time(const std::string& stage, double ms) { stages_.add(stage, ms); }
   void add_map_points(const common::PointVector& world_points) { map_.add(world_points); }

@@ -70,11 +70,16 @@ struct OdometryCounters {
   std::int64_t reinitializations = 0;
   std::int64_t vio_initializations = 0;  // the VIO started (from the LIO's state or the SfM)
   std::int64_t vio_sfm_initializations = 0;  // of those, from the visual SfM
+  std::int64_t vio_static_initializations = 0;  // of those, from a resting IMU (no LiDAR in the rig)
+  std::int64_t vio_stationary_frame_sets = 0;   // solved with a zero-velocity update (vio.zupt)
   std::int64_t vio_resets = 0;           // the VIO failed and was reset
   std::int64_t scans_vio_guess = 0;      // scans whose matching started from the VIO's increment
   std::int64_t scans_after_failure = 0;  // received after the estimator gave up (not processed)
   bool static_initialization = false;  // false: initialized from a moving window (or the VIO)
   bool lio_started_from_vio = false;   // the LIO's first state came from a tracking VIO
+  std::int64_t lidar_outages = 0;      // bridged by the VIO (lio.health.lidar_outage_s)
+  std::int64_t outage_frame_sets = 0;  // VIO poses in the trajectory during them
+  std::int64_t lio_handbacks_from_vio = 0;  // the first scan after an outage started from the VIO
 };
 
 }  // namespace emvlio::odometry

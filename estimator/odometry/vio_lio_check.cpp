@@ -12,8 +12,11 @@ std::string VioLioCheck::add(common::Timestamp t, const Eigen::Isometry3d& lio, 
     run_.clear();
     return "";
   }
-  run_.push_back({t, lio, *vio});
   const common::Timestamp window = common::from_seconds(params_.window_s);
+  // Scans a window apart are not consecutive (a LiDAR outage between them): a new run. Across
+  // the gap the LIO's first match corrects what the VIO drifted while it bridged alone.
+  if (!run_.empty() && t - run_.back().t > window) run_.clear();
+  run_.push_back({t, lio, *vio});
   while (run_.size() > 2 && t - run_[1].t >= window) run_.pop_front();  // the newest start a window back
   if (t - run_.front().t < window) return "";
   const Eigen::Isometry3d d_lio = run_.front().lio.inverse() * lio;

@@ -1,5 +1,7 @@
 #include "estimator/odometry/vio_stage.hpp"
 
+#include <algorithm>
+
 #include "estimator/imu/propagation.hpp"
 
 namespace emvlio::odometry {
@@ -17,9 +19,10 @@ constexpr common::Timestamp kHistoryNs = 3 * common::kNanosPerSecond;
 }  // namespace
 
 VioStage::VioStage(const backend::VioParams& params, const common::ImuParams& imu,
-                   const std::vector<common::CameraParams>& cameras)
+                   const std::vector<common::CameraParams>& cameras, const imu::StaticInitParams& static_init)
     : params_(params),
       imu_(imu),
+      static_init_(static_init),
       gravity_(0.0, 0.0, -imu.gravity_mps2),
       vio_(params, imu, vio_cameras(cameras)),
       sfm_(params.sfm, imu, vio_cameras(cameras)),
@@ -36,14 +39,22 @@ backend::VioFrame VioStage::frame_of(const vision::FrameSetResult& set, common::
 
 // The LIO's state while it tracks (unless init_from is sfm); else the visual SfM, which keeps
 // its window of frame sets until it succeeds.
-bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
-                              const std::optional<common::NavState>& lio_state) {
+bool VioStage::try_initialize(backend::VioFrame& frame, const imu::ImuBuffer& imu,
+                              const std::optional<common::NavState>& lio_state, bool without_lidar) {
   if (static_cast<int>(frame.observations.size()) < params_.min_features) return false;  // blind: nothing to start on
   if (lio_state && params_.init_from != backend::VioInitSource::kSfm) {
     start(*lio_state, frame);
     return true;
   }
   if (params_.init_from == backend::VioInitSource::kLio) return false;
+  if (without_lidar && params_.init_from == backend::VioInitSource::kAuto) {
+    if (const auto rest = resting_state(frame.stamp, imu)) {
+      frame.stationary = zupt_applies(without_lidar);
+      start(*rest, frame);
+      ++counters_.static_initializations;
+      return true;
+    }
+  }
   const auto sfm = sfm_.add(frame, imu);
   if (!sfm) return false;
   ++counters_.sfm_initializations;
@@ -53,6 +64,50 @@ bool VioStage::try_initialize(const backend::VioFrame& frame, const imu::ImuBuff
   }
   begin_track();
   return accept(vio_.initialize_window(sfm->window_states, sfm->window_frames, sfm->window_pre));
+}
+
+// The state of a resting IMU at t (imu::static_initialize over its newest window, which must
+// really rest: a start forced from a moving window is the SfM's job), or none.
+std::optional<common::NavState> VioStage::resting_state(common::Timestamp t, const imu::ImuBuffer& imu) const {
+  const auto init = imu::static_initialize(imu, static_init_, imu_.gravity_mps2);
+  if (!init || !init->was_static) return std::nullopt;
+  common::NavState s;
+  s.stamp = t;
+  s.q_world_imu = init->q_world_imu;
+  s.bias = init->bias;
+  return s;
+}
+
+bool VioStage::zupt_applies(bool without_lidar) const {
+  return params_.zupt.when == backend::ZuptWhen::kAlways ||
+         (params_.zupt.when == backend::ZuptWhen::kWithoutLidar && without_lidar);
+}
+
+// The ZUPT test (vio.zupt): the features tracked from the previous frame set hardly moved, the
+// gyro (bias removed) is quiet since then, and the VIO's newest speed is low. Vibration (a
+// MAV's rotors) leaves the mean rate alone, so the gyro's mean is tested, not its spread.
+bool VioStage::stationary(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu) const {
+  const backend::ZuptParams& z = params_.zupt;
+  const common::NavState& newest = vio_.newest();
+  const double dt = common::to_seconds(t - newest.stamp);
+  if (!(dt > 0.0) || newest.v_world.norm() > z.max_speed_mps) return false;
+  std::vector<double> motion_px;
+  for (const auto& cam : set.cameras)
+    for (const auto& f : cam.features)
+      if (f.track_length >= 2) motion_px.push_back(f.velocity_px_s.norm() * dt);
+  if (static_cast<int>(motion_px.size()) < z.min_features) return false;
+  const auto mid = motion_px.begin() + static_cast<std::ptrdiff_t>(motion_px.size() / 2);
+  std::nth_element(motion_px.begin(), mid, motion_px.end());
+  if (*mid > z.max_median_motion_px) return false;
+  std::vector<imu::ImuInterval> intervals;
+  imu.intervals(newest.stamp, t, intervals);
+  Eigen::Vector3d angle = Eigen::Vector3d::Zero();
+  double span = 0.0;
+  for (const auto& iv : intervals) {
+    angle += (iv.gyro - newest.bias.gyro) * iv.dt;
+    span += iv.dt;
+  }
+  return span > 0.0 && angle.norm() / span <= z.max_rotation_rate_rad_s;
 }
 
 // A solved window: tracking on, or reset when it failed.
@@ -83,14 +138,16 @@ void VioStage::begin_track() {
 }
 
 bool VioStage::add(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu,
-                   const std::optional<common::NavState>& lio_state) {
+                   const std::optional<common::NavState>& lio_state, bool without_lidar) {
   if (vio_.initialized() && t <= vio_.newest().stamp) return false;  // not after the newest: skip
-  const backend::VioFrame frame = frame_of(set, t);
+  backend::VioFrame frame = frame_of(set, t);
   if (!vio_.initialized()) {
-    try_initialize(frame, imu, lio_state);
+    try_initialize(frame, imu, lio_state, without_lidar);
     return false;
   }
   ++counters_.frame_sets;
+  frame.stationary = zupt_applies(without_lidar) && stationary(set, t, imu);
+  counters_.stationary_frame_sets += frame.stationary;
   return accept(
       vio_.add_frame(frame, imu::preintegrate(imu, vio_.last_keyframe_stamp(), t, imu_, vio_.last_keyframe_bias())));
 }
@@ -136,6 +193,7 @@ VioStatus VioStage::status() const {
   s.state = healthy() ? "tracking" : "starting";
   s.initializations = counters_.initializations;
   s.sfm_initializations = counters_.sfm_initializations;
+  s.static_initializations = counters_.static_initializations;
   s.resets = counters_.resets;
   s.features = healthy() ? last_features_ : 0;
   s.last_failure = counters_.last_failure;

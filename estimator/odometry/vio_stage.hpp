@@ -18,6 +18,7 @@
 #include "estimator/common/nav_state.hpp"
 #include "estimator/common/rig.hpp"
 #include "estimator/imu/imu_buffer.hpp"
+#include "estimator/imu/static_initializer.hpp"
 #include "estimator/odometry/odometry_snapshot.hpp"
 #include "estimator/odometry/vio_lio_check.hpp"
 #include "estimator/odometry/visual_sfm_init.hpp"
@@ -29,6 +30,8 @@ struct VioStageCounters {
   std::int64_t frame_sets = 0;       // solved by the VIO
   std::int64_t initializations = 0;  // from the LIO or from the visual SfM
   std::int64_t sfm_initializations = 0;  // of those, from the visual SfM
+  std::int64_t static_initializations = 0;  // of those, from a resting IMU (no LiDAR in the rig)
+  std::int64_t stationary_frame_sets = 0;   // solved with a zero-velocity update
   std::int64_t resets = 0;           // failures (each followed by a re-initialization)
   std::string last_failure;
   // Resets by the reason's first word ("features", "correction", "velocity", ...).
@@ -37,14 +40,19 @@ struct VioStageCounters {
 
 class VioStage {
  public:
+  // `static_init` judges a resting IMU for the static start of a run without a LiDAR.
   VioStage(const backend::VioParams& params, const common::ImuParams& imu,
-           const std::vector<common::CameraParams>& cameras);
+           const std::vector<common::CameraParams>& cameras, const imu::StaticInitParams& static_init);
 
   // One frame set at IMU time t. `lio_state` is the LIO's state at t when it is tracking (for
   // initialization); the IMU buffer must cover the newest keyframe's stamp to t.
-  // Returns whether the VIO solved it (false: not initialized, just initialized, or failed).
+  // `without_lidar` (a rig without a LiDAR): with no LIO state, a resting IMU starts the window
+  // (attitude from gravity, gyro bias, zero velocity; the world is the IMU there with zero
+  // yaw); moving, the visual SfM does; and zero-velocity updates apply (vio.zupt.when
+  // without_lidar, the default). Returns whether the VIO solved it (false: not initialized,
+  // just initialized, or failed).
   bool add(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu,
-           const std::optional<common::NavState>& lio_state);
+           const std::optional<common::NavState>& lio_state, bool without_lidar = false);
 
   // The VIO's pose at t: its newest state at or before t, propagated through the IMU; none when
   // it has none since its last (re-)initialization.
@@ -65,8 +73,11 @@ class VioStage {
 
  private:
   backend::VioFrame frame_of(const vision::FrameSetResult& set, common::Timestamp t) const;
-  bool try_initialize(const backend::VioFrame& frame, const imu::ImuBuffer& imu,
-                      const std::optional<common::NavState>& lio_state);
+  bool try_initialize(backend::VioFrame& frame, const imu::ImuBuffer& imu,
+                      const std::optional<common::NavState>& lio_state, bool without_lidar);
+  bool zupt_applies(bool without_lidar) const;
+  bool stationary(const vision::FrameSetResult& set, common::Timestamp t, const imu::ImuBuffer& imu) const;
+  std::optional<common::NavState> resting_state(common::Timestamp t, const imu::ImuBuffer& imu) const;
   void start(const common::NavState& state, const backend::VioFrame& frame);
   void begin_track();
   bool accept(const backend::VioResult& r);
@@ -75,6 +86,7 @@ class VioStage {
 
   backend::VioParams params_;
   common::ImuParams imu_;
+  imu::StaticInitParams static_init_;
   Eigen::Vector3d gravity_;
   backend::SlidingWindowVio vio_;
   VisualSfmInitializer sfm_;

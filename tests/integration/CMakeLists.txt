@@ -34,3 +34,20 @@ emvlio_add_test(emvlio_point_times_run_tests
   TIMEOUT 600)
 target_compile_definitions(emvlio_point_times_run_tests PRIVATE EMVLIO_BIN="$<TARGET_FILE:emvlio>")
 add_dependencies(emvlio_point_times_run_tests emvlio)
+# The VIO alone on the real EuRoC micro sequence in the ASL layout (skips without ../shared).
+emvlio_add_test(emvlio_asl_run_tests
+  SOURCES asl_run_test.cpp
+  LIBS emvlio_runner emvlio_sim
+  LABELS integration
+  TIMEOUT 600)
+# A LiDAR outage bridged by the VIO and handed back (issue #21): ci_quad here, quad_medium slow.
+emvlio_add_test(emvlio_lidar_outage_tests
+  SOURCES lidar_outage_test.cpp
+  LIBS emvlio_runner emvlio_sim
+  LABELS integration
+  TIMEOUT 600)
+emvlio_add_test(emvlio_lidar_outage_slow_tests
+  SOURCES lidar_outage_slow_test.cpp
+  LIBS emvlio_runner emvlio_sim
+  LABELS slow
+  TIMEOUT 1800)

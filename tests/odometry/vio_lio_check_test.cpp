@@ -55,5 +55,18 @@ TEST(VioLioCheck, DegenerateScansAndVioGapsRestartTheRun) {
   }
 }
 
+// Scans before and after a LiDAR outage are not one run: the VIO drifted 0.3 m over the 10 s
+// it bridged alone, which the LIO's first match corrects; only drift within one window of
+// consecutive scans counts.
+TEST(VioLioCheck, ALidarOutageBetweenScansStartsANewRun) {
+  VioLioCheck check(VioLioCheckParams{});
+  auto vio = [](double t) { return vio_pose(t, 0.0) * common::make_isometry(Eigen::Matrix3d::Identity(),
+                                                                            Eigen::Vector3d(t > 10 ? 0.3 : 0.0, 0, 0)); };
+  for (int k = 0; k < 60; ++k) {
+    const double t = k < 30 ? 0.1 * k : 10.0 + 0.1 * k;  // scans to 2.9 s, then from 13 s
+    EXPECT_EQ(check.add(common::from_seconds(t), lio_pose(t), true, vio(t)), "") << t;
+  }
+}
+
 }  // namespace
 }  // namespace emvlio::odometry

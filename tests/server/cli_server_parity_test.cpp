@@ -124,5 +124,30 @@ TEST(CliServerParity, LidarOnlyFolderRunsWithItsOwnRig) {
   app->stop();
 }
 
+// An ASL dataset (issue #21): the real EuRoC sample as {"asl": ...} inside the roots runs with
+// the rig its sensor.yaml files describe and gives `emvlio run --input`'s bytes; a folder that
+// is not one is a 400 naming input.asl.
+TEST(CliServerParity, AslDatasetRunsWithTheRigOfItsSensorYamlFiles) {
+  const std::string euroc = std::string(EMVLIO_SHARED_DATA_DIR) + "/euroc_v1_01_micro";
+  if (!fs::exists(euroc + "/mav0/imu0/data.csv")) GTEST_SKIP() << "no real data at " << euroc;
+  const std::string dir = test_dir("parity_asl");
+  ASSERT_EQ(run(kBin + " run --input " + euroc + "/mav0 --out " + dir + "/cli", dir + "/run.log"), 0)
+      << slurp(dir + "/run.log");
+  auto app = start_estimator_server(dir + "/server", {std::string(EMVLIO_SHARED_DATA_DIR)});
+  httplib::Client cli(app->base_url());
+  cli.set_read_timeout(60, 0);
+  const std::string job = run_job(cli, R"({"input": {"asl": "euroc_v1_01_micro/mav0"}})");
+  ASSERT_EQ(state_of(job), "completed") << job;
+  EXPECT_NE(artifact(cli, job, "rig.yaml").find("present: false"), std::string::npos);
+  EXPECT_EQ(artifact(cli, job, "rig.yaml"), slurp(dir + "/cli/rig.yaml"));
+  EXPECT_EQ(artifact(cli, job, "trajectory.tum"), slurp(dir + "/cli/trajectory.tum"));
+  EXPECT_EQ(artifact(cli, job, "evaluation.json"), slurp(dir + "/cli/evaluation.json"));
+  const auto r = cli.Post("/api/jobs", R"({"input": {"asl": "euroc_v1_01_micro/mav0/cam0"}})", "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 400) << r->body;
+  EXPECT_NE(r->body.find("input.asl"), std::string::npos) << r->body;
+  app->stop();
+}
+
 }  // namespace
 }  // namespace emvlio::server::testing
