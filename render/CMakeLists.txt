@@ -4,7 +4,7 @@ emvlio_add_library(emvlio_render
   SOURCES
     colormap.cpp demo_scene.cpp gl_util.cpp offscreen_context.cpp overlay.cpp png.cpp
     point_splat.cpp scene.cpp snapshot_geometry.cpp snapshot_renderer.cpp view_camera.cpp
-    lens.cpp lens_remap.cpp mesh_renderer.cpp
+    lens.cpp lens_remap.cpp mesh_renderer.cpp feature_overlay.cpp
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::OSMESA PNG::PNG Threads::Threads)
 

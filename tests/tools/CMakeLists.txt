@@ -46,3 +46,9 @@ add_test(NAME cli.bench_lvio_table
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DOUT=${PROJECT_BINARY_DIR}/test_output
           -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_lvio_check.cmake)
 set_tests_properties(cli.bench_lvio_table PROPERTIES LABELS integration TIMEOUT 600)
+
+# emvlio tracks on the real EuRoC sample (tracks_check.cmake).
+add_test(NAME cli.tracks_real_frames
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DREAL=${PROJECT_SOURCE_DIR}/../shared/data/real
+          -DOUT=${PROJECT_BINARY_DIR}/test_output -P ${CMAKE_CURRENT_SOURCE_DIR}/tracks_check.cmake)
+set_tests_properties(cli.tracks_real_frames PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
