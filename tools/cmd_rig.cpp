@@ -1,12 +1,14 @@
 // emvlio rig import-kalibr CAMCHAIN --out RIG [--rig BASE]: the cameras of a Kalibr
 // camchain-imucam.yaml written into a rig file (IMU and LiDAR from BASE, or the defaults).
 // emvlio rig import-asl MAV0 --out RIG: the rig an ASL dataset's sensor.yaml files describe.
+// emvlio rig import-ouster METADATA --out RIG [--rig BASE]: an Ouster's beam table as BASE's LiDAR.
 #include <iostream>
 
 #include "estimator/io/asl_reader.hpp"
 #include "estimator/io/atomic_file.hpp"
 #include "estimator/io/config.hpp"
 #include "estimator/io/kalibr_import.hpp"
+#include "estimator/io/ouster_import.hpp"
 #include "tools/args.hpp"
 #include "tools/commands.hpp"
 
@@ -66,17 +68,44 @@ int import_asl(const Args& args) {
   return 0;
 }
 
+int import_ouster(const Args& args) {
+  std::string out, base;
+  ArgParser p("rig import-ouster METADATA",
+              "An Ouster sensor's metadata JSON (legacy or firmware 2.x layout) as the rig's LiDAR:\n"
+              "rings and their elevations from beam_altitude_angles (lowest first), the columns and\n"
+              "rotation rate from lidar_mode / columns_per_frame. The rest (IMU, extrinsics, ranges,\n"
+              "field names, cameras) comes from --rig (default: the built-in defaults).");
+  p.option("--out", out, "the rig YAML to write", "FILE")
+      .option("--rig", base, "a rig whose other keys are kept", "FILE");
+  if (args.empty() || args[0].rfind("--", 0) == 0) {
+    if (!p.parse(args)) return 0;
+    throw UsageError("the metadata file is required");
+  }
+  if (!p.parse(Args(args.begin() + 1, args.end()))) return 0;
+  if (out.empty()) throw UsageError("--out is required");
+  common::RigParams rig = base.empty() ? common::RigParams{} : io::load_params_file<common::RigParams>(rig_path(base));
+  const io::OusterMetadata meta = io::read_ouster_metadata(args[0], rig.lidar);
+  rig.lidar = meta.lidar;
+  write_rig(rig, out);
+  std::cout << "rig import-ouster: " << (meta.prod_line.empty() ? "an Ouster" : meta.prod_line) << ", "
+            << rig.lidar.rings << " beams, " << rig.lidar.columns << " columns at " << rig.lidar.rate_hz
+            << " Hz from " << args[0] << " -> " << out << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_rig(const Args& args) {
   if (!args.empty() && args[0] == "import-kalibr") return import_kalibr(Args(args.begin() + 1, args.end()));
   if (!args.empty() && args[0] == "import-asl") return import_asl(Args(args.begin() + 1, args.end()));
+  if (!args.empty() && args[0] == "import-ouster") return import_ouster(Args(args.begin() + 1, args.end()));
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::cout << "usage: emvlio rig import-kalibr CAMCHAIN --out RIG [--rig BASE]\n"
-                 "       emvlio rig import-asl MAV0 --out RIG\n";
+                 "       emvlio rig import-asl MAV0 --out RIG\n"
+                 "       emvlio rig import-ouster METADATA --out RIG [--rig BASE]\n";
     return 0;
   }
-  throw UsageError("rig: expected 'import-kalibr' or 'import-asl'");
+  throw UsageError("rig: expected 'import-kalibr', 'import-asl' or 'import-ouster'");
 }
 
 }  // namespace emvlio::tools

@@ -1,7 +1,8 @@
 # An Ouster OS0-64 as a LiDAR-only rig preset (issue #16): the OS0 (90 deg vertical field of view, up to 50 m), 64 beams spread
 # uniformly over +-45 deg (Ouster's uniform beam spacing), 1024 columns at 10 Hz, 0.3-50 m.
-# Each unit's exact beam_altitude_angles are in its sensor metadata JSON: paste them, lowest
-# first, as lidar.vertical_angles_deg (a ring-less cloud is binned by them). Fields as the
+# Each unit's exact beam_altitude_angles are in its sensor metadata JSON: `emvlio rig
+# import-ouster metadata.json --rig THIS --out RIG` puts them (lowest first) into
+# lidar.vertical_angles_deg, with the columns and rate (a ring-less cloud is binned by them). Fields as the
 # ouster-ros driver writes them. Add your imu: and cameras: sections and T_imu_lidar.
 name: ouster_os0_64
 lidar:

@@ -1,7 +1,8 @@
 # An Ouster OS1-128 as a LiDAR-only rig preset (issue #16): the OS1 (45 deg vertical field of view, up to 120 m), 128 beams spread
 # uniformly over +-22.5 deg (Ouster's uniform beam spacing), 1024 columns at 10 Hz, 0.5-120 m.
-# Each unit's exact beam_altitude_angles are in its sensor metadata JSON: paste them, lowest
-# first, as lidar.vertical_angles_deg (a ring-less cloud is binned by them). Fields as the
+# Each unit's exact beam_altitude_angles are in its sensor metadata JSON: `emvlio rig
+# import-ouster metadata.json --rig THIS --out RIG` puts them (lowest first) into
+# lidar.vertical_angles_deg, with the columns and rate (a ring-less cloud is binned by them). Fields as the
 # ouster-ros driver writes them. Add your imu: and cameras: sections and T_imu_lidar.
 name: ouster_os1_128
 lidar:

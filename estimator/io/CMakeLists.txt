@@ -5,6 +5,7 @@ emvlio_add_library(emvlio_io
     ros_bag.cpp pointcloud2_codec.cpp bag_writer.cpp bag_reader.cpp
     bag_records.cpp bag_validate.cpp ros_message_layout.cpp image_header.cpp
     dataset_confinement.cpp point_times.cpp csv_stream.cpp camera_image_file.cpp asl_reader.cpp
+    ouster_import.cpp
   PUBLIC emvlio_common
   PRIVATE yaml-cpp emvlio_rosbag opencv_imgcodecs opencv_imgproc opencv_core)
 # Trajectory files (TUM, KITTI, Newer College csv).

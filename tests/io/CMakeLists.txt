@@ -1,5 +1,5 @@
 emvlio_add_test(emvlio_io_config_tests
-  SOURCES config_test.cpp kalibr_import_test.cpp
+  SOURCES config_test.cpp kalibr_import_test.cpp ouster_import_test.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_trajectory_tests
   SOURCES trajectory_io_test.cpp linkage_test.cpp

@@ -52,3 +52,9 @@ add_test(NAME cli.tracks_real_frames
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DREAL=${PROJECT_SOURCE_DIR}/../shared/data/real
           -DOUT=${PROJECT_BINARY_DIR}/test_output -P ${CMAKE_CURRENT_SOURCE_DIR}/tracks_check.cmake)
 set_tests_properties(cli.tracks_real_frames PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# emvlio rig import-ouster and import-asl (rig_import_check.cmake).
+add_test(NAME cli.rig_import_ouster_and_asl
+  COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DREAL=${PROJECT_SOURCE_DIR}/../shared/data/real
+          -DOUT=${PROJECT_BINARY_DIR}/test_output -P ${CMAKE_CURRENT_SOURCE_DIR}/rig_import_check.cmake)
+set_tests_properties(cli.rig_import_ouster_and_asl PROPERTIES LABELS unit TIMEOUT 120)
