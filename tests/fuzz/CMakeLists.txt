@@ -13,7 +13,8 @@ add_library(emvlio_io_fuzzcore STATIC
   ${_io}/ros_bag.cpp ${_io}/bag_reader.cpp ${_io}/bag_writer.cpp ${_io}/trajectory_io.cpp
   ${_io}/image_header.cpp ${_io}/bag_records.cpp ${_io}/bag_validate.cpp
   ${_io}/ros_message_layout.cpp ${_io}/config.cpp ${_io}/config_writer.cpp
-  ${_io}/folder_reader.cpp ${_io}/folder_writer.cpp ${_io}/point_times.cpp)
+  ${_io}/folder_reader.cpp ${_io}/folder_writer.cpp ${_io}/point_times.cpp
+  ${_io}/csv_stream.cpp ${_io}/camera_image_file.cpp)
 target_include_directories(emvlio_io_fuzzcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(emvlio_io_fuzzcore
   PUBLIC emvlio_common
