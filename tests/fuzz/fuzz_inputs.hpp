@@ -38,6 +38,11 @@ Result config_input(const std::uint8_t* data, std::size_t size);
 // bytes after the first (first byte % 3: imu.csv, lidar/index.csv, cameras/cam0/index.csv),
 // read to the end: measurements must come in time order (fuzz_text_inputs.cpp).
 Result folder_input(const std::uint8_t* data, std::size_t size, const std::string& scratch_dir);
+// A small valid ASL dataset under scratch_dir with one of its text files replaced by the bytes
+// after the first (first byte % 5: imu0/sensor.yaml, imu0/data.csv, cam0/sensor.yaml,
+// cam0/data.csv, the ground truth): rig, measurements (in time order) and ground truth read
+// (fuzz_asl_inputs.cpp).
+Result asl_input(const std::uint8_t* data, std::size_t size, const std::string& scratch_dir);
 
 // The rig of the fuzz bags and folders: /imu, /points, one 8x6 camera cam0.
 common::RigParams fuzz_rig();

@@ -31,7 +31,7 @@ set_tests_properties(io.link_has_no_ceres_or_pcl PROPERTIES LABELS unit)
 # through `emvlio run` (a separate executable, so a sanitizer build of the first needs no emvlio).
 emvlio_add_test(emvlio_io_fuzz_regression_tests
   SOURCES fuzz_regression_test.cpp fuzz_seed_test.cpp ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_inputs.cpp
-    ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_text_inputs.cpp
+    ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_text_inputs.cpp ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_asl_inputs.cpp
   LIBS emvlio_io)
 emvlio_add_test(emvlio_io_fuzz_regression_cli_tests
   SOURCES fuzz_regression_cli_test.cpp

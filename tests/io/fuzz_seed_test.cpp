@@ -85,5 +85,27 @@ TEST(FuzzSeeds, FolderIndexSeedsReadAndBrokenOnesAreRejected) {
             Outcome::kParsed);
 }
 
+Result asl_bytes(const std::string& bytes) {
+  return asl_input(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), ::testing::TempDir());
+}
+
+TEST(FuzzSeeds, AslSeedsReadAndBrokenOnesAreRejected) {
+  for (const char* seed : {"imu_sensor", "imu_data", "cam_sensor", "cam_data", "groundtruth"}) {
+    const Result r = asl_bytes(slurp(std::string(EMVLIO_SOURCE_DIR) + "/tests/fuzz/corpus/asl/" + seed));
+    EXPECT_EQ(r.outcome, Outcome::kParsed) << seed << ": " << r.error;
+  }
+  const Result deep = asl_bytes("\x02T_BS: " + std::string(100000, '['));
+  EXPECT_EQ(deep.outcome, Outcome::kRejected);
+  EXPECT_NE(deep.error.find("cam0/sensor.yaml"), std::string::npos) << deep.error;
+  const Result escape = asl_bytes("\x03#\n1000000000,../../../etc/passwd\n");
+  EXPECT_EQ(escape.outcome, Outcome::kRejected);
+  const Result few = asl_bytes("\x04#\n1000000000,0,0,0,1,0,0\n");
+  EXPECT_EQ(few.outcome, Outcome::kRejected);
+  EXPECT_NE(few.error.find("at least 8 columns"), std::string::npos) << few.error;
+  // After each input the dataset is restored: a seed reads again.
+  EXPECT_EQ(asl_bytes(slurp(std::string(EMVLIO_SOURCE_DIR) + "/tests/fuzz/corpus/asl/imu_data")).outcome,
+            Outcome::kParsed);
+}
+
 }  // namespace
 }  // namespace emvlio::fuzz
