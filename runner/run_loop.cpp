@@ -84,10 +84,9 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   const bool span_known = span.second > span.first;
   common::Timestamp first = 0, last = 0;  // of the measurements
   bool any = false;
-  // Without a LiDAR the VIO's poses are the trajectory (issue #21).
   const bool lidar = source.rig().lidar.present;
-  // After one measurement: its scans' poses, then the VIO's (the bridge of a LiDAR outage is
-  // later than any scan of the same call), then the observer.
+  // After one measurement: its scans' poses, then the trajectory's VIO poses (all of them
+  // without a LiDAR, a LiDAR outage's with one: issue #21), then the observer.
   auto consume = [&](const std::vector<odometry::ScanReport>& done) {
     for (const auto& r : done) {
       out.trajectory.push_back({r.stamp, r.T_world_imu});
@@ -97,10 +96,9 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
     }
     const auto poses = odo.take_vio_poses();
     out.vio_trajectory.insert(out.vio_trajectory.end(), poses.begin(), poses.end());
-    const auto bridge = odo.take_bridge_poses();
-    out.trajectory.insert(out.trajectory.end(), bridge.begin(), bridge.end());
-    const bool vio_trajectory_poses = !bridge.empty() || (!lidar && !poses.empty());
-    if ((done.empty() && !vio_trajectory_poses) || !observer) return;
+    const auto from_vio = odo.take_vio_trajectory_poses();
+    out.trajectory.insert(out.trajectory.end(), from_vio.begin(), from_vio.end());
+    if ((done.empty() && from_vio.empty()) || !observer) return;
     RunProgress p;
     p.scans = lidar ? odo.counters().scans_processed : static_cast<std::int64_t>(out.vio_trajectory.size());
     p.sensor_time_s = common::to_seconds(last - first);
@@ -122,7 +120,6 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
     consume(timed(out, [&] { return std::visit([&odo](const auto& x) { return odo.process(x); }, *m); }));
   }
   consume(timed(out, [&] { return odo.finish(); }));
-  if (!lidar) out.trajectory = out.vio_trajectory;
   out.estimator_cpu_s += 1e-3 * (odo.map_worker_cpu_ms() + odo.frontend_worker_cpu_ms());
   out.stages = odo.stage_stats().summaries();
   out.counters = odo.counters();

@@ -40,12 +40,9 @@ class ProgressPrinter : public runner::RunObserver {
 };
 
 runner::InputSpec input_spec(const RunArgs& a) {
-  runner::InputSpec spec;
-  spec.kind = a.scenario.empty() ? runner::recorded_input_kind(a.input) : runner::InputKind::kScenario;
-  spec.input = a.scenario.empty() ? a.input : a.scenario;
+  runner::InputSpec spec = input_spec_of(a.input, a.scenario, a.scenario_sets);
   spec.cameras = a.cameras;
   spec.groundtruth = a.gt;
-  for (const auto& s : a.scenario_sets) spec.scenario_overrides.push_back(io::parse_override(s));
   return spec;
 }
 

@@ -83,10 +83,7 @@ int run_tracks(const Args& args) {
   if (a.out.empty()) throw UsageError("--out is required");
   if (a.input.empty() == a.scenario.empty()) throw UsageError("give exactly one of --input or --scenario");
   if (a.frame < 1) throw UsageError("--frame must be at least 1");
-  runner::InputSpec spec;
-  spec.kind = a.scenario.empty() ? runner::recorded_input_kind(a.input) : runner::InputKind::kScenario;
-  spec.input = a.scenario.empty() ? a.input : a.scenario;
-  for (const auto& s : a.scenario_sets) spec.scenario_overrides.push_back(io::parse_override(s));
+  const runner::InputSpec spec = input_spec_of(a.input, a.scenario, a.scenario_sets);
   const runner::RunConfig cfg = runner::load_input_run_config(
       spec, a.config, a.rig.empty() ? std::string() : rig_path(a.rig), default_config_dir(), a.sets);
   if (cfg.rig.cameras.empty()) throw UsageError("the rig has no cameras");

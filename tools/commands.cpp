@@ -20,6 +20,15 @@ const std::vector<Subcommand>& subcommands() {
 
 std::string default_config_dir() { return EMVLIO_CONFIG_DIR; }
 
+runner::InputSpec input_spec_of(const std::string& input, const std::string& scenario,
+                                const std::vector<std::string>& scenario_sets) {
+  runner::InputSpec spec;
+  spec.kind = scenario.empty() ? runner::recorded_input_kind(input) : runner::InputKind::kScenario;
+  spec.input = scenario.empty() ? input : scenario;
+  for (const auto& s : scenario_sets) spec.scenario_overrides.push_back(io::parse_override(s));
+  return spec;
+}
+
 std::string rig_path(const std::string& name_or_file) {
   const bool is_name = !name_or_file.empty() && name_or_file.find('/') == std::string::npos &&
                        name_or_file.find(".yaml") == std::string::npos;

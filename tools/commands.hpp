@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "runner/run_input.hpp"
+
 namespace emvlio::tools {
 
 using Args = std::vector<std::string>;
@@ -15,6 +17,11 @@ struct Subcommand {
 };
 
 const std::vector<Subcommand>& subcommands();
+
+// What --input PATH or --scenario NAME (one of them empty) with --scenario-set KEY=VALUE
+// overrides name, as the run layer's input (the recorded kind from the path).
+runner::InputSpec input_spec_of(const std::string& input, const std::string& scenario,
+                                const std::vector<std::string>& scenario_sets);
 
 int run_serve(const Args& args);
 int run_run(const Args& args);

@@ -117,12 +117,13 @@ void Odometry::run_vio() {
     if (!solved) continue;
     record_.add_stage_time("vio", watch.ms());
     vio_poses_.push_back({t, vio_->estimator().newest().T_world_imu()});
-    if (!lidar_present_) {
-      record_.add_vio_pose(vio_poses_.back());
-      sync_.drop_imu_before(t - common::from_seconds(1.0 + params_.vio.keyframe.max_interval_s));
-    } else {
-      bridge_outage(t);
+    const auto trajectory_pose = lidar_present_ ? bridge_outage(t) : vio_poses_.back();
+    if (trajectory_pose) {
+      vio_trajectory_poses_.push_back(*trajectory_pose);
+      record_.add_vio_pose(*trajectory_pose);
     }
+    if (!lidar_present_)  // no scans to trim the buffer by: keep the VIO's span from its newest keyframe
+      sync_.drop_imu_before(t - common::from_seconds(1.0 + params_.vio.keyframe.max_interval_s));
   }
   copy_vio_counters();
 }
@@ -171,23 +172,23 @@ std::optional<Eigen::Isometry3d> Odometry::pose_at(common::Timestamp t) const {
   return propagated_to(t).T_world_imu();
 }
 
-// A LiDAR outage (no scan for lidar_outage_s while the LIO had tracked): the VIO's pose at t
-// continues the trajectory in the LIO's world, aligned where the outage began (the LIO's last
-// state and the VIO's pose at its stamp). Nothing when the VIO did not track then.
-void Odometry::bridge_outage(common::Timestamp t) {
+// A LiDAR outage (no scan for lidar_outage_s while the LIO had tracked): the VIO's pose at t,
+// in the LIO's world aligned where the outage began (the LIO's last state and the VIO's pose
+// at its stamp), continues the trajectory. None while scans come, or when the VIO did not
+// track where the outage began.
+std::optional<common::StampedPose> Odometry::bridge_outage(common::Timestamp t) {
   if (!initialized_ || health_ == Health::kFailed ||
       common::to_seconds(t - state_.stamp) <= params_.lio.health.lidar_outage_s)
-    return;
+    return std::nullopt;
   if (!in_outage_) {
     const auto then = vio_->pose_at(state_.stamp, sync_.imu());
-    if (!then) return;
+    if (!then) return std::nullopt;
     T_lio_vio_ = state_.T_world_imu() * then->inverse();
     in_outage_ = true;
     ++record_.counters().lidar_outages;
   }
-  bridge_poses_.push_back({t, T_lio_vio_ * vio_->estimator().newest().T_world_imu()});
-  record_.add_vio_pose(bridge_poses_.back());
   ++record_.counters().outage_frame_sets;
+  return common::StampedPose{t, T_lio_vio_ * vio_->estimator().newest().T_world_imu()};
 }
 
 // The first scan after an outage: the LIO goes on from the VIO's state at the scan's start

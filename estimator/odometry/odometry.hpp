@@ -52,10 +52,12 @@ class Odometry {
   // The VIO's poses (T_world_imu at each solved frame set) since the last call, in time order
   // (empty without the VIO): the run layer writes them as vio_trajectory.tum.
   std::vector<common::StampedPose> take_vio_poses() { return std::exchange(vio_poses_, {}); }
-  // Poses the trajectory gets between scans during a LiDAR outage (lio.health.lidar_outage_s
-  // without a scan while the VIO tracks): the VIO's, moved into the LIO's world with the
-  // offset of the two at the last scan; in time order, since the last call.
-  std::vector<common::StampedPose> take_bridge_poses() { return std::exchange(bridge_poses_, {}); }
+  // The trajectory's poses that come from the VIO, since the last call, in time order: every
+  // solved frame set's without a LiDAR; with one, those of a LiDAR outage
+  // (lio.health.lidar_outage_s without a scan while the VIO tracks), moved into the LIO's
+  // world with the offset of the two at the last scan. Later than any scan report returned
+  // by the same call.
+  std::vector<common::StampedPose> take_vio_trajectory_poses() { return std::exchange(vio_trajectory_poses_, {}); }
   // The VIO's resets by reason (empty without the VIO).
   std::map<std::string, std::int64_t> vio_resets_by_reason() const {
     return vio_ ? vio_->counters().resets_by_reason : std::map<std::string, std::int64_t>{};
@@ -108,7 +110,7 @@ class Odometry {
   common::NavState propagated_to(common::Timestamp t) const;
   std::optional<Eigen::Isometry3d> vio_guess(common::Timestamp scan_end) const;
   Health vio_only_health() const;
-  void bridge_outage(common::Timestamp t);
+  std::optional<common::StampedPose> bridge_outage(common::Timestamp t);
   void hand_back_from_vio(common::Timestamp scan_start);
 
   // The VIO as the LIO's initial-guess provider (when the host sets none).
@@ -133,7 +135,7 @@ class Odometry {
   std::unique_ptr<VioStage> vio_;        // only with cameras and vio.enabled
   VioGuess vio_guess_provider_;
   std::vector<common::StampedPose> vio_poses_;
-  std::vector<common::StampedPose> bridge_poses_;
+  std::vector<common::StampedPose> vio_trajectory_poses_;
   bool in_outage_ = false;
   bool handing_back_ = false;  // the next scan is the first after an outage
   Eigen::Isometry3d T_lio_vio_ = Eigen::Isometry3d::Identity();  // LIO world <- VIO world, during an outage

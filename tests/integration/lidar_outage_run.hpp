@@ -46,7 +46,8 @@ inline OutageRun run_with_outage(const std::string& scenario_name, double start_
   return out;
 }
 
-inline void expect_bridged(const OutageRun& r, double start_s, double end_s, double max_ate_m) {
+// Everything but the accuracy bound, which each test states.
+inline void expect_bridged(const OutageRun& r, double start_s, double end_s) {
   const auto& c = r.run.counters;
   std::size_t inside = 0;
   for (const auto& p : r.run.trajectory) {
@@ -66,7 +67,6 @@ inline void expect_bridged(const OutageRun& r, double start_s, double end_s, dou
               static_cast<long long>(c.lidar_outages), static_cast<long long>(c.outage_frame_sets),
               static_cast<long long>(c.lio_handbacks_from_vio), static_cast<long long>(c.vio_resets),
               static_cast<long long>(c.reinitializations), degraded, ok);
-  EXPECT_LE(r.evaluation.ape.rmse, max_ate_m);
   EXPECT_EQ(c.lidar_outages, 1);
   EXPECT_EQ(c.lio_handbacks_from_vio, 1);
   EXPECT_EQ(c.vio_resets, 0);

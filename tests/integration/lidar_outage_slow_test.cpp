@@ -6,7 +6,9 @@ namespace emvlio::testing {
 namespace {
 
 TEST(LidarOutageSlow, TheVioBridgesTenSecondsOfQuadMedium) {
-  expect_bridged(run_with_outage("quad_medium", 60.0, 70.0), 60.0, 70.0, 0.10);
+  const OutageRun r = run_with_outage("quad_medium", 60.0, 70.0);
+  EXPECT_LE(r.evaluation.ape.rmse, 0.10);  // the bound
+  expect_bridged(r, 60.0, 70.0);
 }
 
 }  // namespace

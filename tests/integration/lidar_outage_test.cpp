@@ -9,7 +9,9 @@ namespace emvlio::testing {
 namespace {
 
 TEST(LidarOutage, TheVioBridgesTenSecondsOfCiQuadAndHandsBack) {
-  expect_bridged(run_with_outage("ci_quad", 6.0, 16.0, {{"duration_s", "20"}}), 6.0, 16.0, 0.10);
+  const OutageRun r = run_with_outage("ci_quad", 6.0, 16.0, {{"duration_s", "20"}});
+  EXPECT_LE(r.evaluation.ape.rmse, 0.10);
+  expect_bridged(r, 6.0, 16.0);
 }
 
 }  // namespace
