@@ -118,8 +118,10 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
     last = std::max(last, stamp);
     if (observer) observer->before_measurement(stamp);
     consume(timed(out, [&] { return std::visit([&odo](const auto& x) { return odo.process(x); }, *m); }));
+    if (observer) observer->after_measurement(*m, odo);
   }
   consume(timed(out, [&] { return odo.finish(); }));
+  if (observer) observer->on_finish(odo);
   out.estimator_cpu_s += 1e-3 * (odo.map_worker_cpu_ms() + odo.frontend_worker_cpu_ms());
   out.stages = odo.stage_stats().summaries();
   out.counters = odo.counters();

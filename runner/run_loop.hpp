@@ -78,6 +78,11 @@ class RunObserver {
   // gave the trajectory VIO poses (a run without a LiDAR, or a LiDAR outage), with no reports.
   virtual void on_scans(const std::vector<odometry::ScanReport>& /*reports*/,
                         const odometry::Odometry& /*odometry*/, const RunProgress& /*progress*/) {}
+  // After each measurement was fed and its scans reported (the server's camera panels look at
+  // the frontend's newest frame set here).
+  virtual void after_measurement(const io::Measurement& /*measurement*/, const odometry::Odometry& /*odometry*/) {}
+  // After the last measurement and Odometry::finish, before the result is assembled.
+  virtual void on_finish(const odometry::Odometry& /*odometry*/) {}
 };
 
 struct RunResult {

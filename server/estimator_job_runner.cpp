@@ -5,7 +5,9 @@
 #include <thread>
 
 #include "estimator/io/dataset_confinement.hpp"
+#include "estimator/io/trajectory_io.hpp"
 #include "runner/run_artifacts.hpp"
+#include "server/camera_capture.hpp"
 #include "runner/run_config.hpp"
 #include "runner/run_input.hpp"
 #include "runner/run_loop.hpp"
@@ -23,7 +25,8 @@ namespace {
 class JobObserver : public runner::RunObserver {
  public:
   explicit JobObserver(const JobContext& ctx)
-      : ctx_(ctx), wall_start_(Clock::now()), last_publish_(wall_start_ - std::chrono::hours(1)) {}
+      : ctx_(ctx), wall_start_(Clock::now()), last_publish_(wall_start_ - std::chrono::hours(1)),
+        cameras_(ctx.snapshot_period_s, ctx.publish_camera) {}
 
   void before_measurement(common::Timestamp stamp) override {
     ctx_.throw_if_canceled();
@@ -51,11 +54,19 @@ class JobObserver : public runner::RunObserver {
     ctx_.publish(odo.snapshot(), p.fraction, p.sensor_time_s);
   }
 
+  void after_measurement(const io::Measurement& m, const odometry::Odometry& odo) override {
+    if (const auto* image = std::get_if<common::CameraImage>(&m)) cameras_.on_image(*image);
+    cameras_.on_frame_set(odo.last_frame_set());
+  }
+
+  void on_finish(const odometry::Odometry& odo) override { cameras_.flush(odo.last_frame_set()); }
+
  private:
   const JobContext& ctx_;
   Clock::time_point wall_start_, last_publish_;
   bool have_first_ = false;
   common::Timestamp first_ = 0;
+  CameraCapture cameras_;
 };
 
 }  // namespace
@@ -80,6 +91,8 @@ JobResult EstimatorJobRunner::run(const JobSpec& spec, const JobContext& ctx) {
   const runner::RunConfig config = load_job_config(spec, config_dir_);
   runner::write_effective_config(config, ctx.job_dir);
   runner::OpenedInput in = runner::open_input(job_input_spec(spec, config_dir_), config);
+  // The ground truth first, so the live x-y plot is aligned while the job runs.
+  if (!in.ground_truth.empty()) io::write_tum(ctx.job_dir + "/groundtruth.tum", in.ground_truth);
   JobObserver observer(ctx);
   runner::ScanRowsFile scan_rows(ctx.job_dir);
   const runner::RunResult r = runner::run_estimator(*in.source, config.estimator, in.source->rig().cameras,

@@ -23,18 +23,6 @@ namespace {
 
 constexpr const char* kJobId = "(j[0-9]{8})";
 
-int int_param(const httplib::Request& req, const std::string& name, int fallback, int lo, int hi) {
-  if (!req.has_param(name)) return fallback;
-  const std::string text = req.get_param_value(name);
-  if (text.empty() || text.size() > 6 || !std::all_of(text.begin(), text.end(), ::isdigit))
-    throw RequestError(400, name, "must be an integer in [" + std::to_string(lo) + ", " +
-                                      std::to_string(hi) + "]");
-  const int v = std::stoi(text);
-  if (v < lo || v > hi)
-    throw RequestError(400, name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return v;
-}
-
 std::uint64_t last_event_id(const httplib::Request& req) {
   std::string text = req.get_header_value("Last-Event-ID");
   if (text.empty() && req.has_param("last_event_id")) text = req.get_param_value("last_event_id");
@@ -70,6 +58,18 @@ std::string names_json(const std::vector<std::string>& names) {
 }
 
 }  // namespace
+
+int int_param(const httplib::Request& req, const std::string& name, int fallback, int lo, int hi) {
+  if (!req.has_param(name)) return fallback;
+  const std::string text = req.get_param_value(name);
+  if (text.empty() || text.size() > 6 || !std::all_of(text.begin(), text.end(), ::isdigit))
+    throw RequestError(400, name, "must be an integer in [" + std::to_string(lo) + ", " +
+                                      std::to_string(hi) + "]");
+  const int v = std::stoi(text);
+  if (v < lo || v > hi)
+    throw RequestError(400, name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
 
 void HttpServer::Impl::add_job_routes() {
   JobManager& jobs = *services.jobs;
@@ -210,16 +210,7 @@ void HttpServer::Impl::add_job_routes() {
            res.set_content(*png.png, "image/png");
          });
 
-  route(base + "/trajectory.json", "/api/jobs/{id}/trajectory.json", true,
-        [&jobs](const httplib::Request& req, httplib::Response& res) {
-           const std::string id = req.matches[1];
-           if (!jobs.get(id)) throw RequestError(404, "id", "no such job");
-           const auto snap = jobs.snapshot(id);
-           const std::string gt = groundtruth_xy_json(jobs.job_dir(id));
-           const std::string est = snap.snapshot ? xy_polyline_json(snap.snapshot->trajectory.to_vector(), 2000) : "[]";
-           send_json(res, 200, "{\"version\":" + std::to_string(snap.version) + ",\"estimate\":" + est +
-                                   ",\"ground_truth\":" + gt + "}");
-         });
+  add_view_routes(base);
 
   route(base + R"(/([a-z_]+\.[a-z]+))", "/api/jobs/{id}/{artifact}", true,
         [&jobs](const httplib::Request& req, httplib::Response& res) {

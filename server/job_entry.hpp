@@ -17,6 +17,7 @@ struct JobManager::Entry {
   std::uint64_t next_event_id = 1;
   std::chrono::steady_clock::time_point started;
   std::chrono::steady_clock::time_point last_persist;
+  std::map<std::string, VersionedCameraFrame> camera_frames;  // by camera id
 };
 
 inline std::int64_t unix_ms() {

@@ -42,6 +42,7 @@ void JobManager::run_job(const EntryPtr& entry) {
   context.observe_stage = [this](const std::string& stage, double s) {
     metrics_.observe_stage(stage, s);
   };
+  context.publish_camera = [this, entry](CameraFramePtr frame) { on_camera(entry, std::move(frame)); };
   try {
     JobResult result = runner_.run(entry->info.spec, context);
     bool already_published = false;
@@ -96,6 +97,22 @@ void JobManager::on_publish(const EntryPtr& entry, SnapshotPtr snapshot, double 
   if (to_persist) persist(*to_persist);
 }
 
+void JobManager::on_camera(const EntryPtr& entry, CameraFramePtr frame) {
+  if (!frame) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  VersionedCameraFrame& slot = entry->camera_frames[frame->camera_id];
+  slot.frame = std::move(frame);
+  ++slot.version;
+}
+
+void JobManager::forget_old_camera_frames(const std::string& finished_id) {
+  finished_with_frames_.push_back(finished_id);
+  while (finished_with_frames_.size() > kCameraFramesKept) {
+    if (const EntryPtr old = find(finished_with_frames_.front())) old->camera_frames.clear();
+    finished_with_frames_.pop_front();
+  }
+}
+
 void JobManager::finish_job(const EntryPtr& entry, JobState state, const std::string& error) {
   const std::string dir = job_dir(entry->info.id);
   SnapshotPtr final_snapshot;
@@ -134,6 +151,7 @@ void JobManager::finish_job(const EntryPtr& entry, JobState state, const std::st
     entry->info.evaluation_json = evaluation;
     if (state == JobState::kCompleted) entry->info.progress.fraction = 1.0;
     entry->snapshot = final_snapshot;
+    if (!entry->camera_frames.empty()) forget_old_camera_frames(entry->info.id);
     push_event(*entry, "state", state_event_json(entry->info));
     record = entry->info;
   }

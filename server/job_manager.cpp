@@ -155,6 +155,14 @@ std::optional<JobInfo> JobManager::resubmit(const std::string& id,
   return submit(revalidate(info->spec));
 }
 
+JobManager::VersionedCameraFrame JobManager::camera_frame(const std::string& id, const std::string& camera_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const EntryPtr entry = find(id);
+  if (!entry) return {};
+  const auto it = entry->camera_frames.find(camera_id);
+  return it == entry->camera_frames.end() ? VersionedCameraFrame{} : it->second;
+}
+
 JobManager::VersionedSnapshot JobManager::snapshot(const std::string& id) const {
   EntryPtr entry;
   {

@@ -89,6 +89,14 @@ class JobManager {
     std::uint64_t version = 0;
   };
   VersionedSnapshot snapshot(const std::string& id) const;
+  // The newest image of one of a job's cameras (frame null when none came yet). Kept for the
+  // running jobs and the kCameraFramesKept most recently finished ones (a few MB each).
+  struct VersionedCameraFrame {
+    CameraFramePtr frame;
+    std::uint64_t version = 0;  // per job and camera, increasing
+  };
+  VersionedCameraFrame camera_frame(const std::string& id, const std::string& camera_id) const;
+  static constexpr std::size_t kCameraFramesKept = 8;
   // Waits up to `timeout` for events after `after_id` (or the job's end, or shutdown).
   EventBatch wait_events(const std::string& id, std::uint64_t after_id,
                          std::chrono::milliseconds timeout) const;
@@ -105,6 +113,9 @@ class JobManager {
   void run_job(const EntryPtr& entry);
   void finish_job(const EntryPtr& entry, JobState state, const std::string& error);
   void on_publish(const EntryPtr& entry, SnapshotPtr snapshot, double fraction, double sensor_s);
+  void on_camera(const EntryPtr& entry, CameraFramePtr frame);
+  // Drops the camera frames of finished jobs beyond kCameraFramesKept (expects mutex_ held).
+  void forget_old_camera_frames(const std::string& finished_id);
   // The next three expect mutex_ held.
   void push_event(Entry& entry, const std::string& type, const std::string& data);
   void persist(const JobInfo& info);
@@ -120,6 +131,7 @@ class JobManager {
   std::condition_variable queue_cv_;
   std::map<std::string, EntryPtr> jobs_;
   std::deque<EntryPtr> queue_;
+  std::deque<std::string> finished_with_frames_;  // oldest first
   std::vector<std::thread> workers_;
   std::atomic<bool> stopping_{false};
   bool started_ = false;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "estimator/odometry/odometry_snapshot.hpp"
+#include "server/camera_frame.hpp"
 #include "server/job.hpp"
 #include "server/request_error.hpp"
 
@@ -41,6 +42,9 @@ struct JobContext {
   std::function<void(SnapshotPtr, double fraction, double sensor_time_s)> publish;
   // One observation of a stage's wall time [s] (feeds the /metrics histograms).
   std::function<void(const std::string& stage, double seconds)> observe_stage;
+  // A camera's newest image with its features (the status page's panels), captured like the
+  // snapshots at most every snapshot_period_s (of sensor and of wall time); may be empty.
+  std::function<void(CameraFramePtr)> publish_camera;
 
   bool canceled() const { return cancel != nullptr && cancel->load(); }
   void throw_if_canceled() const {

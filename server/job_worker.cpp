@@ -91,6 +91,9 @@ int run_job_worker(const JobWorkerArgs& args, std::atomic<bool>& stop) {
     ctx.observe_stage = [&pipe](const std::string& stage, double seconds) {
       pipe.send(FrameKind::kStage, encode_stage_message(stage, seconds));
     };
+    ctx.publish_camera = [&pipe](CameraFramePtr frame) {
+      if (frame) pipe.send(FrameKind::kCamera, encode_camera_frame(*frame));
+    };
     EstimatorJobRunner runner(args.config_dir);
     runner.run(info.spec, ctx);
     return kWorkerCompleted;

@@ -225,6 +225,11 @@ class WorkerSession {
         if (ctx_.observe_stage) ctx_.observe_stage(stage, seconds);
         break;
       }
+      case FrameKind::kCamera: {
+        auto camera = std::make_shared<const CameraFrame>(decode_camera_frame(frame.payload));
+        if (ctx_.publish_camera) ctx_.publish_camera(std::move(camera));
+        break;
+      }
       case FrameKind::kError:
         error_ = frame.payload.substr(0, 4096);
         break;

@@ -38,7 +38,7 @@ double get_double(const std::string& in, std::size_t at) {
 
 bool known_kind(char c) {
   return c == static_cast<char>(FrameKind::kSnapshot) || c == static_cast<char>(FrameKind::kStage) ||
-         c == static_cast<char>(FrameKind::kError);
+         c == static_cast<char>(FrameKind::kError) || c == static_cast<char>(FrameKind::kCamera);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ enum class FrameKind : char {
   kSnapshot = 'S',  // fraction, sensor time, extras JSON, snapshot.bin bytes
   kStage = 'T',     // one stage observation for /metrics: seconds, then the stage's name
   kError = 'E',     // why the job failed, as text (the worker then exits with code 1)
+  kCamera = 'C',    // one camera's newest image and features (camera_frame.hpp)
 };
 
 struct Frame {

@@ -88,7 +88,7 @@ TEST(ServerHttp, JobRunsToCompletionAndServesArtifacts) {
   EXPECT_EQ(stats->status, 200);
   EXPECT_EQ(stats->get_header_value("Content-Type"), "application/json");
   auto traj = cli.Get(("/api/jobs/" + id + "/trajectory.json").c_str());
-  EXPECT_NE(traj->body.find("\"estimate\":[[5.000,0.000]"), std::string::npos) << traj->body;
+  EXPECT_NE(traj->body.find("\"aligned\":\"none\",\"estimate\":[[5.0000,0.0000]"), std::string::npos) << traj->body;
   auto missing = cli.Get(("/api/jobs/" + id + "/map.glb").c_str());
   EXPECT_EQ(missing->status, 404);  // the fake setup has no mesh exporter
 
