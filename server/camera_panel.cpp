@@ -9,7 +9,10 @@
 namespace emvlio::server {
 
 std::string draw_camera_panel(const CameraFrame& frame, int width) {
-  const render::Image drawn = render::draw_features(frame.grey, frame.width, frame.height, frame.features);
+  // Rings drawn at the frame's resolution, sized so they stay ~4 px wide after the downscale.
+  render::FeatureOverlayParams overlay;
+  overlay.radius_px = std::clamp(static_cast<int>(std::lround(4.0 * frame.width / width)), 3, 12);
+  const render::Image drawn = render::draw_features(frame.grey, frame.width, frame.height, frame.features, overlay);
   const int height = std::max(1, static_cast<int>(std::lround(static_cast<double>(width) * frame.height / frame.width)));
   const auto jpeg = render::encode_jpeg(render::resize_image(drawn, width, height), 85);
   return std::string(jpeg.begin(), jpeg.end());

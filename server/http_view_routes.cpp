@@ -1,12 +1,17 @@
 // The status page's views of jobs (issue #20): the aligned trajectory, the camera panels and
 // the comparison of several runs.
 #include <algorithm>
+#include <filesystem>
+
+#include "estimator/io/atomic_file.hpp"
 
 #include "server/http_impl.hpp"
 #include "server/job_compare.hpp"
 #include "server/job_manager.hpp"
 
 namespace emvlio::server {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -32,6 +37,19 @@ std::vector<JobInfo> compared_jobs(const httplib::Request& req, const JobManager
     begin = end + 1;
   }
   return out;
+}
+
+// A job's stats.json, "" when absent or implausibly large (a worker wrote it).
+std::string stats_text(const std::string& job_dir) {
+  const std::string path = job_dir + "/stats.json";
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec || size > (std::uintmax_t{16} << 20)) return "";
+  try {
+    return io::read_file(path);
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 
 }  // namespace
@@ -91,7 +109,7 @@ void HttpServer::Impl::add_view_routes(const std::string& job_base) {
     const std::string format = req.has_param("format") ? req.get_param_value("format") : "json";
     if (format != "json" && format != "csv") throw RequestError(400, "format", "must be json or csv");
     std::vector<CompareRow> rows;
-    for (const auto& info : compared_jobs(req, jobs)) rows.push_back(compare_row(info));
+    for (const auto& info : compared_jobs(req, jobs)) rows.push_back(compare_row(info, stats_text(jobs.job_dir(info.id))));
     if (format == "json") return send_json(res, 200, compare_json(rows));
     res.set_header("Content-Disposition", "attachment; filename=\"compare.csv\"");
     res.set_content(compare_csv(rows), "text/csv");

@@ -35,7 +35,7 @@ std::string number(std::optional<double> v, const char* format) {
 
 }  // namespace
 
-CompareRow compare_row(const JobInfo& info) {
+CompareRow compare_row(const JobInfo& info, const std::string& stats_json) {
   CompareRow r;
   r.id = info.id;
   r.name = info.spec.name;
@@ -53,6 +53,9 @@ CompareRow compare_row(const JobInfo& info) {
     }
   }
   r.real_time_factor = info.progress.real_time_factor;
+  const auto stats = nlohmann::json::parse(stats_json, nullptr, false);
+  if (stats.is_object() && stats.contains("real_time_factor") && stats["real_time_factor"].is_number())
+    r.real_time_factor = stats["real_time_factor"].get<double>();
   r.vio_resets = info.progress.vio.resets;
   r.scans = info.progress.scans_processed;
   return r;

@@ -13,12 +13,15 @@ namespace emvlio::server {
 struct CompareRow {
   std::string id, name, input, rig, cameras, state;
   std::optional<double> ate_rmse_m, rpe_rmse_m;  // none without an evaluation
+  // The estimator's (stats.json: data duration / time inside the estimator), else the job's
+  // sensor time / wall time, which includes reading or simulating the input.
   double real_time_factor = 0.0;
   std::int64_t vio_resets = 0;
   std::int64_t scans = 0;
 };
 
-CompareRow compare_row(const JobInfo& info);
+// stats_json: the job's stats.json text, empty when it has none.
+CompareRow compare_row(const JobInfo& info, const std::string& stats_json);
 std::string compare_json(const std::vector<CompareRow>& rows);
 // RFC 4180 CSV with a header line; a field a spreadsheet would run as a formula (= + - @ first)
 // is prefixed with ' (job names are the client's text).

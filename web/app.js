@@ -1,11 +1,14 @@
 // emvlio status page: plain JS, no build step, no external assets.
 // Jobs table (polled), submit form, and per job: live snapshot (refreshed on SSE "snapshot"
-// events), x-y trajectory with ground truth, stage timings, camera lights, downloads.
-// ?once=1 renders once without polling or SSE (deterministic screenshots); #job=<id> selects.
+// events), x-y trajectory aligned onto the ground truth and coloured by APE, APE over time,
+// stage timings, one panel per camera (its image with tracked features), downloads; several
+// completed jobs side by side (compare view, CSV export). Plots are in plots.js.
+// ?once=1 renders once without polling or SSE (deterministic screenshots); #job=<id> selects,
+// #compare=<id>,<id> opens the compare view.
 'use strict';
 
 const once = new URLSearchParams(location.search).has('once');
-const state = { jobs: [], selected: null, view: 'top', events: null, lastSnapshot: 0, rigs: {} };
+const state = { jobs: [], selected: null, view: 'top', events: null, lastSnapshot: 0, rigs: {}, compare: new Set() };
 const $ = (id) => document.getElementById(id);
 
 function token() { return localStorage.getItem('emvlio_token') || ''; }
@@ -28,7 +31,10 @@ async function api(path, options = {}) {
 function el(tag, attrs = {}, ...children) {
   const e = document.createElement(tag);
   for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') e.className = v; else if (k === 'text') e.textContent = v; else e.setAttribute(k, v);
+    // style through the CSSOM: the server's Content-Security-Policy (no 'unsafe-inline')
+    // ignores style attributes, which left every bar at its default width.
+    if (k === 'class') e.className = v; else if (k === 'text') e.textContent = v;
+    else if (k === 'style') e.style.cssText = v; else e.setAttribute(k, v);
   }
   for (const c of children) e.append(c);
   return e;
@@ -39,6 +45,9 @@ function inputLabel(job) {
   return kind === 'scenario' ? value : kind + ': ' + value.split('/').slice(-2).join('/');
 }
 
+// A cell whose text truncates with an ellipsis; the whole text in its tooltip.
+function textCell(text) { return el('td', { text, title: text }); }
+
 function renderJobs() {
   const body = $('jobs').tBodies[0];
   body.replaceChildren();
@@ -47,37 +56,31 @@ function renderJobs() {
     const pct = Math.round(job.progress.fraction * 100);
     const bar = el('div', { class: 'bar', role: 'progressbar', 'aria-valuenow': pct, 'aria-valuemin': 0, 'aria-valuemax': 100 },
       el('span', { style: 'width:' + pct + '%' }));
+    const pick = el('input', { type: 'checkbox', 'aria-label': 'compare ' + job.id, 'data-compare': job.id });
+    pick.checked = state.compare.has(job.id);
+    pick.disabled = job.state !== 'completed';
+    pick.addEventListener('click', (ev) => ev.stopPropagation());
+    pick.addEventListener('change', () => {
+      if (pick.checked) state.compare.add(job.id); else state.compare.delete(job.id);
+      updateCompareButton();
+    });
     const row = el('tr', { 'data-id': job.id, class: job.id === state.selected ? 'selected' : '' },
-      el('td', { text: job.name ? job.id + ' ' + job.name : job.id }), el('td', { text: inputLabel(job) }),
+      el('td', { class: 'pick' }, pick), textCell(job.name ? job.id + ' ' + job.name : job.id), textCell(inputLabel(job)),
       el('td', { class: 'state ' + job.state, text: job.state }), el('td', {}, bar),
       el('td', { text: job.progress.real_time_factor ? job.progress.real_time_factor.toFixed(1) + 'x' : '' }),
-      el('td', { text: job.progress.health }));
+      textCell(job.progress.health));
     row.addEventListener('click', () => select(job.id));
     body.append(row);
   }
+  const wrap = $('jobs').parentElement;
+  $('jobs').dataset.fits = wrap.scrollWidth <= wrap.clientWidth ? '1' : '0';
+  updateCompareButton();
 }
 
-function drawXY(canvas, est, gt) {
-  const ctx = canvas.getContext('2d');
-  ctx.clearRect(0, 0, canvas.width, canvas.height);
-  const all = est.concat(gt);
-  if (!all.length) return;
-  let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
-  for (const [x, y] of all) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
-  const pad = 20, span = Math.max(x1 - x0, y1 - y0, 1e-3);
-  const s = Math.min(canvas.width - 2 * pad, canvas.height - 2 * pad) / span;
-  const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
-  const px = ([x, y]) => [canvas.width / 2 + (x - cx) * s, canvas.height / 2 - (y - cy) * s];
-  const line = (pts, color, width) => {
-    if (!pts.length) return;
-    ctx.strokeStyle = color; ctx.lineWidth = width; ctx.beginPath();
-    pts.forEach((p, i) => { const [u, v] = px(p); if (i) ctx.lineTo(u, v); else ctx.moveTo(u, v); });
-    ctx.stroke();
-  };
-  line(gt, '#f0b43c', 1.5);
-  line(est, '#3ccf7a', 2);
-  ctx.fillStyle = '#9a9aa6'; ctx.font = '12px sans-serif';
-  ctx.fillText(span.toFixed(1) + ' m across', 8, canvas.height - 8);
+function updateCompareButton() {
+  const n = state.compare.size;
+  $('compare-button').disabled = n < 2;
+  $('compare-button').textContent = 'Compare' + (n ? ' ' + n : '') + ' selected';
 }
 
 function renderTimings(timings) {
@@ -113,13 +116,7 @@ function renderDetail(job) {
   $('detail-state').textContent = job.state + ' · ' + Math.round(p.fraction * 100) + '% · ' + p.scans_processed +
     ' scans · ' + p.sensor_time_s.toFixed(1) + ' s sensor time' + (job.error ? ' · ' + job.error : '');
   renderTimings(p.stage_timings);
-  const lights = $('camera-lights');
-  lights.replaceChildren();
-  for (const c of p.cameras) {
-    const verdict = (c.status || c.health) + (c.reason ? ': ' + c.reason : '');
-    lights.append(el('li', {}, el('span', { class: 'light ' + c.health, title: verdict }), c.id + ' ' + c.tracked_features));
-  }
-  if (!p.cameras.length) lights.append(el('li', { class: 'muted', text: 'no cameras' }));
+  renderCameraPanels(job);
   renderVio(p.vio);
   const dl = $('downloads');
   dl.replaceChildren();
@@ -138,9 +135,41 @@ function refreshSnapshot(job) {
   img.src = url;
 }
 
+// One panel per camera: the newest image with its tracked features (the server draws it),
+// a badge with the frontend's verdict and reason, and the feature count. Panels are kept
+// across refreshes so an image only reloads when the job has a newer snapshot.
+function renderCameraPanels(job) {
+  const box = $('camera-panels');
+  const cams = job.progress.cameras;
+  $('no-cameras').hidden = cams.length > 0;
+  const ids = cams.map((c) => c.id);
+  for (const fig of [...box.children]) if (!ids.includes(fig.dataset.camera) || fig.dataset.job !== job.id) fig.remove();
+  for (const c of cams) {
+    let fig = [...box.children].find((f) => f.dataset.camera === c.id);
+    if (!fig) {
+      const img = el('img', { alt: 'camera ' + c.id + ' with tracked features', width: 480, height: 300 });
+      img.onload = () => { img.dataset.loaded = '1'; fig.classList.remove('empty'); };
+      img.onerror = () => { fig.classList.add('empty'); };
+      fig = el('figure', { class: 'camera empty', 'data-camera': c.id, 'data-job': job.id }, img,
+        el('figcaption', {}, el('span', { class: 'badge' }), el('span', { class: 'camera-id', text: c.id }),
+          el('span', { class: 'count' })));
+      box.append(fig);
+    }
+    const verdict = c.status || c.health;
+    const badge = fig.querySelector('.badge');
+    badge.className = 'badge ' + (verdict === 'blind' ? 'failed' : verdict === 'degraded' ? 'degraded' : c.health);
+    badge.textContent = verdict + (c.reason ? ': ' + c.reason : '');
+    fig.querySelector('.count').textContent = c.tracked_features + ' features';
+    const img = fig.querySelector('img');
+    const url = withToken('/api/jobs/' + job.id + '/cameras/' + encodeURIComponent(c.id) + '.jpg?width=480&v=' + job.progress.snapshot_version);
+    if (img.dataset.src !== url) { img.dataset.src = url; img.src = url; }
+  }
+}
+
 async function refreshPlot(job) {
   const t = await api('/api/jobs/' + job.id + '/trajectory.json');
-  drawXY($('xy'), t.estimate, t.ground_truth);
+  drawXY($('xy'), t);
+  drawApe($('ape'), t);
 }
 
 async function refreshSelected() {
@@ -167,9 +196,17 @@ function listen(id) {
   state.events = es;
 }
 
+// #job=<id>&compare=<id>,<id>: the selection survives a reload.
+function updateHash() {
+  const parts = [];
+  if (state.selected) parts.push('job=' + state.selected);
+  if (!$('compare').hidden && state.compared) parts.push('compare=' + state.compared.join(','));
+  history.replaceState(null, '', location.pathname + location.search + '#' + parts.join('&'));
+}
+
 function select(id) {
   state.selected = id;
-  history.replaceState(null, '', location.pathname + location.search + '#job=' + id);
+  updateHash();
   renderJobs();
   listen(id);
   refreshSelected().catch((e) => { $('detail-state').textContent = String(e); });
@@ -178,10 +215,37 @@ function select(id) {
 async function loadJobs() {
   state.jobs = (await api('/api/jobs')).jobs;
   renderJobs();
+  const compareHash = (location.hash.match(/compare=((?:j\d{8},?)+)/) || [])[1];
+  if (compareHash && $('compare').hidden) {
+    for (const id of compareHash.split(',').filter(Boolean)) state.compare.add(id);
+    renderJobs();
+    await showCompare([...state.compare]).catch((e) => { $('compare-status').textContent = String(e.message || e); });
+  }
   if (!state.selected && state.jobs.length) {
     const fromHash = (location.hash.match(/job=(j\d{8})/) || [])[1];
     select(fromHash && state.jobs.some((j) => j.id === fromHash) ? fromHash : state.jobs[0].id);
   }
+}
+
+// Several completed jobs side by side: aligned estimates overlaid, the numbers in a table
+// (the server's /api/compare, also as CSV).
+async function showCompare(ids) {
+  $('compare').hidden = false;
+  state.compared = ids;
+  updateHash();
+  const list = ids.join(',');
+  const [table, ...views] = await Promise.all([api('/api/compare?jobs=' + list),
+    ...ids.map((id) => api('/api/jobs/' + id + '/trajectory.json'))]);
+  drawOverlay($('compare-xy'), views);
+  const fmt = (v, d) => (v === null || v === undefined ? '–' : v.toFixed(d));
+  const body = $('compare-table').tBodies[0];
+  body.replaceChildren(...table.jobs.map((j, i) => el('tr', { 'data-id': j.id },
+    el('td', {}, el('span', { class: 'swatch', style: 'background:' + SERIES[i % SERIES.length] }), j.id),
+    textCell(j.name), textCell(j.input), textCell(j.cameras),
+    el('td', { class: 'num', text: fmt(j.ate_rmse_m, 4) }), el('td', { class: 'num', text: fmt(j.rpe_rmse_m, 4) }),
+    el('td', { class: 'num', text: fmt(j.real_time_factor, 1) + 'x' }), el('td', { class: 'num', text: String(j.vio_resets) }))));
+  $('compare-csv').href = withToken('/api/compare?jobs=' + list + '&format=csv');
+  $('compare').dataset.ready = '1';
 }
 
 function renderCameras() {
@@ -231,6 +295,10 @@ function init() {
     state.view = b.dataset.view;
     refreshSelected().catch(() => {});
   }));
+  $('compare-button').addEventListener('click', () => {
+    showCompare([...state.compare]).catch((e) => { $('compare-status').textContent = String(e.message || e); });
+  });
+  $('compare-close').addEventListener('click', () => { $('compare').hidden = true; updateHash(); });
   $('cancel').addEventListener('click', async () => {
     if (state.selected) await api('/api/jobs/' + state.selected, { method: 'DELETE' }).catch(() => {});
     await loadJobs();

@@ -7,6 +7,7 @@ target_compile_definitions(emvlio_render_test_util PRIVATE
 
 emvlio_add_test(emvlio_render_unit_tests
   SOURCES colormap_test.cpp view_camera_test.cpp png_test.cpp lens_test.cpp point_splat_test.cpp feature_overlay_test.cpp
+    jpeg_test.cpp
   LIBS emvlio_render
   LABELS unit)
 

@@ -7,16 +7,19 @@
 
 namespace emvlio::server::testing {
 
-// config_dir: estimator.yaml, rigs/ and scenarios/ (default: the shipped config/).
+// config_dir: estimator.yaml, rigs/ and scenarios/ (default: the shipped config/); runner:
+// one wrapping the estimator's (default: EstimatorJobRunner itself).
 inline std::unique_ptr<ServerApp> start_estimator_server(const std::string& dir,
                                                          const std::vector<std::string>& roots = {},
-                                                         std::string config_dir = {}) {
+                                                         std::string config_dir = {},
+                                                         std::unique_ptr<JobRunner> runner = nullptr,
+                                                         double snapshot_period_s = 0.2) {
   ServerParams params = test_params(dir);
   if (!roots.empty()) params.dataset_roots = roots;
-  params.snapshot_period_s = 0.2;
+  params.snapshot_period_s = snapshot_period_s;
   ServerComponents c;
   if (config_dir.empty()) config_dir = std::string(EMVLIO_SOURCE_DIR) + "/config";
-  c.runner = std::make_unique<EstimatorJobRunner>(config_dir);
+  c.runner = runner ? std::move(runner) : std::make_unique<EstimatorJobRunner>(config_dir);
   c.render_factory = make_snapshot_render_factory(params.render);
   c.write_exports = [r = params.render](const odometry::OdometrySnapshot& s, const std::string& d) {
     write_trajectory_exports(s, d);

@@ -20,22 +20,60 @@
 
 #include <gtest/gtest.h>
 
+#include "estimator/io/trajectory_io.hpp"
 #include "server/job_exports.hpp"
 #include "server/job_runner.hpp"
 #include "server/server_app.hpp"
 
 namespace emvlio::server::testing {
 
-// Publishes `scans` snapshots of a circle trajectory; "ci_explode" throws mid-run; `hold`
-// keeps it running (polling the cancel token) until released.
+// Publishes `scans` snapshots of a circle trajectory and, per scan, an image of camera cam0
+// (a 64 x 40 ramp with three features); "ci_explode" throws mid-run; `hold` keeps it running
+// (polling the cancel token) until released. With `ground_truth`, groundtruth.tum holds the
+// circle moved by T_gt_est (what an SE(3) alignment must undo) before the first scan.
 class FakeRunner : public JobRunner {
  public:
   int scans = 12;
   std::atomic<bool> hold{false};
   std::atomic<int> runs{0};
+  bool ground_truth = false;
+  Eigen::Isometry3d T_gt_est = fake_gt_transform();
+
+  static Eigen::Isometry3d fake_gt_transform() {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(10.0, -4.0, 1.0);
+    return T;
+  }
+  static common::StampedPose circle_pose(int k) {
+    common::StampedPose pose;
+    pose.stamp = (k + 1) * 100'000'000LL;
+    const double a = 0.3 * k;
+    pose.T_world_imu.translation() = Eigen::Vector3d(5 * std::cos(a), 5 * std::sin(a), 0.1 * k);
+    return pose;
+  }
+  static CameraFramePtr camera_image(int k) {
+    auto f = std::make_shared<CameraFrame>();
+    f->camera_id = "cam0";
+    f->stamp = (k + 1) * 100'000'000LL;
+    f->width = 64;
+    f->height = 40;
+    for (int v = 0; v < f->height; ++v)
+      for (int u = 0; u < f->width; ++u) f->grey.push_back(static_cast<std::uint8_t>(2 * u + v + k));
+    f->features = {{10, 10, 1, 0, 1, false}, {30, 20, 0, 1, 15, true}, {50, 30, -1, 0, 40, true}};
+    return f;
+  }
 
   JobResult run(const JobSpec& spec, const JobContext& ctx) override {
     ++runs;
+    if (ground_truth) {
+      common::Trajectory gt;
+      for (int k = 0; k < scans; ++k) {
+        gt.push_back(circle_pose(k));
+        gt.back().T_world_imu = T_gt_est * gt.back().T_world_imu;
+      }
+      io::write_tum(ctx.job_dir + "/groundtruth.tum", gt);
+    }
     auto snap = std::make_shared<odometry::OdometrySnapshot>();
     for (int k = 0; k < scans; ++k) {
       ctx.throw_if_canceled();
@@ -43,10 +81,7 @@ class FakeRunner : public JobRunner {
       ctx.throw_if_canceled();
       if (spec.input == "ci_explode" && k == scans / 2) throw std::runtime_error("estimator exploded");
       auto next = std::make_shared<odometry::OdometrySnapshot>(*snap);
-      common::StampedPose pose;
-      pose.stamp = (k + 1) * 100'000'000LL;
-      const double a = 0.3 * k;
-      pose.T_world_imu.translation() = Eigen::Vector3d(5 * std::cos(a), 5 * std::sin(a), 0.1 * k);
+      const common::StampedPose pose = circle_pose(k);
       next->trajectory.push_back(pose);
       next->map_points.push_back(common::Point(static_cast<float>(k), 1.f, 0.5f));
       next->scans_processed = k + 1;
@@ -56,6 +91,7 @@ class FakeRunner : public JobRunner {
       next->cameras = {{"cam0", odometry::Health::kOk, 80, "ok", ""}};
       next->vio = {k < 2 ? "starting" : "tracking", 1, 0, 0, k < 2 ? 0 : 240, ""};
       snap = next;
+      if (ctx.publish_camera) ctx.publish_camera(camera_image(k));
       ctx.publish(snap, (k + 1.0) / scans, 0.1 * (k + 1));
       ctx.observe_stage("scan_to_map", 0.003);
     }

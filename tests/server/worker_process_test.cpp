@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "estimator/io/point_fields.hpp"
+#include "render/jpeg.hpp"
 #include "tests/server/server_process.hpp"
 
 namespace emvlio::server {
@@ -248,6 +249,26 @@ TEST(WorkerProcess, AJobInAWorkerGivesTheTrajectoryOfEmvlioRun) {
   const auto metrics = cli.Get("/metrics");
   ASSERT_TRUE(metrics);
   EXPECT_NE(metrics->body.find("emvlio_stage_seconds_count{stage=\"features\"}"), std::string::npos);
+}
+
+// Camera frames cross the worker's pipe: every camera of the rig has a panel once the job ran.
+TEST(WorkerProcess, CameraImagesFromTheWorkerBecomePanels) {
+  const std::string dir = test_dir("worker_cameras");
+  const std::string data = dir + "/datasets";
+  ASSERT_EQ(run_command(kBin + " sim --scenario ci_quad --set duration_s=3 --out " + data + "/cams", dir + "/sim.log"), 0);
+  ServerProcess server(kBin, dir, data, {});
+  httplib::Client cli(server.url());
+  const std::string id = submit(cli, "cams");
+  ASSERT_TRUE(wait_for(cli, "/api/jobs/" + id, ended, 120.0));
+  ASSERT_EQ(job(cli, id)["state"], "completed") << job(cli, id).dump();
+  for (const char* camera : {"front", "left", "right"}) {
+    const auto r = cli.Get(("/api/jobs/" + id + "/cameras/" + camera + ".jpg?width=320").c_str());
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << camera << ": " << r->body;
+    const render::Image img = render::decode_jpeg(std::vector<std::uint8_t>(r->body.begin(), r->body.end()));
+    EXPECT_EQ(img.width, 320) << camera;
+    EXPECT_EQ(img.channels, 3) << camera;
+  }
 }
 
 }  // namespace
