@@ -34,7 +34,7 @@ endforeach()
 set(_srv ${PROJECT_SOURCE_DIR}/server)
 add_library(emvlio_server_fuzzcore STATIC
   ${_srv}/job.cpp ${_srv}/job_json.cpp ${_srv}/snapshot_file.cpp ${_srv}/worker_protocol.cpp
-  ${_srv}/http_guards.cpp ${_srv}/server_params.cpp)
+  ${_srv}/http_guards.cpp ${_srv}/server_params.cpp ${_srv}/camera_frame.cpp)
 target_include_directories(emvlio_server_fuzzcore PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(emvlio_server_fuzzcore PUBLIC emvlio_common Eigen3::Eigen
   PRIVATE emvlio_warnings nlohmann_json::nlohmann_json)

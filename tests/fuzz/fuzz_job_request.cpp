@@ -1,17 +1,20 @@
 // The server's parsers of what clients and worker processes send, on arbitrary bytes (issue
 // #15): POST /api/jobs bodies (parse_job_request), the Host/Origin guards, and the frames a
-// job's worker writes on its pipe (FrameReader, decode_snapshot_message, decode_stage_message).
+// job's worker writes on its pipe (FrameReader, decode_snapshot_message, decode_stage_message,
+// decode_camera_frame).
 // Each must give a value or throw a std::exception (RequestError is one), nothing else.
 // Properties beyond "no crash":
 //  - an accepted request survives the store: job_record_to_json then job_record_from_json
 //    gives the same spec;
-//  - a decoded snapshot message re-encodes to bytes that decode and re-encode identically.
+//  - a decoded snapshot message or camera frame re-encodes to bytes that decode and re-encode
+//    identically.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <string>
 
+#include "server/camera_frame.hpp"
 #include "server/http_guards.hpp"
 #include "server/job_json.hpp"
 #include "server/worker_protocol.hpp"
@@ -65,6 +68,18 @@ void fuzz_snapshot(const std::string& payload) {
   check(encode_snapshot_message(again.snapshot, again.fraction, again.sensor_time_s) == once);
 }
 
+void fuzz_camera(const std::string& payload) {
+  CameraFrame f;
+  try {
+    f = decode_camera_frame(payload);
+  } catch (const std::exception&) {
+    return;
+  }
+  check(f.grey.size() == static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height));
+  const std::string once = encode_camera_frame(f);
+  check(encode_camera_frame(decode_camera_frame(once)) == once);
+}
+
 void fuzz_frames(const std::string& bytes) {
   FrameReader reader(1 << 20);
   try {
@@ -75,6 +90,7 @@ void fuzz_frames(const std::string& bytes) {
   }
   while (auto frame = reader.next()) {
     if (frame->kind == FrameKind::kSnapshot) fuzz_snapshot(frame->payload);
+    if (frame->kind == FrameKind::kCamera) fuzz_camera(frame->payload);
     if (frame->kind == FrameKind::kStage) {
       try {
         (void)decode_stage_message(frame->payload);
@@ -92,5 +108,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz_guards(text);
   fuzz_frames(text);
   fuzz_snapshot(text);
+  fuzz_camera(text);
   return 0;
 }
