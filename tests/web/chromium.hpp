@@ -87,9 +87,11 @@ inline void check_screenshot(const std::string& chromium, const std::string& url
                         << " % of pixels; actual: " << shot;
 }
 
-// The page's DOM once its fetches settled (virtual time).
-inline std::string dump_dom(const std::string& chromium, const std::string& profile, const std::string& url) {
-  return run(chromium_cmd(chromium, profile, "--dump-dom '" + url + "'"));
+// The page's DOM once its fetches settled (virtual time), in a window of width x height.
+inline std::string dump_dom(const std::string& chromium, const std::string& profile, const std::string& url,
+                            int width = 1280, int height = 1000) {
+  return run(chromium_cmd(chromium, profile, "--window-size=" + std::to_string(width) + "," + std::to_string(height) +
+                                                 " --dump-dom '" + url + "'"));
 }
 
 }  // namespace emvlio::server::testing

@@ -34,7 +34,9 @@ TEST(WebStatusPage, RendersJobListAndSnapshotInHeadlessChromium) {
   EXPECT_NE(dom.find("class=\"badge ok\">ok</span>"), std::string::npos) << "camera badge missing";
   EXPECT_NE(dom.find("80 features"), std::string::npos);
   EXPECT_NE(dom.find("data-aligned=\"se3\""), std::string::npos) << "x-y plot not aligned";
-  EXPECT_NE(dom.find("data-fits=\"1\""), std::string::npos) << "the job table scrolls sideways";
+  EXPECT_NE(dom.find("data-fits=\"1\""), std::string::npos) << "the job table scrolls sideways at 1280 px";
+  const std::string phone = dump_dom(chromium, dir + "/profile-phone", url, 390, 1600);
+  EXPECT_NE(phone.find("data-fits=\"1\""), std::string::npos) << "the job table scrolls sideways on a phone";
   EXPECT_NE(dom.find("title=\"j00000001 web job with a name long enough"), std::string::npos) << "no tooltip";
   EXPECT_NE(dom.find("VIO tracking · 240 features · 1 start · 0 resets"), std::string::npos) << "VIO state missing";
 
