@@ -10,6 +10,7 @@
 #include "runner/run_config.hpp"
 #include "runner/run_input.hpp"
 #include "runner/run_loop.hpp"
+#include "runner/run_manifest.hpp"
 #include "tools/args.hpp"
 #include "tools/commands.hpp"
 
@@ -19,7 +20,7 @@ namespace {
 struct RunArgs {
   std::string config = default_config_dir() + "/estimator.yaml";
   std::string rig;  // default: the input folder's rig.yaml, else the simulator rig
-  std::string input, scenario, out, gt, cameras = "all";
+  std::string input, scenario, out, gt, manifest, cameras = "all";
   std::vector<std::string> sets, scenario_sets;
 };
 
@@ -46,29 +47,11 @@ runner::InputSpec input_spec(const RunArgs& a) {
   return spec;
 }
 
-}  // namespace
-
-int run_run(const Args& args) {
-  RunArgs a;
-  ArgParser p("run", "Runs the estimator and writes trajectory.tum/.kitti, map.pcd, stats.json,\n"
-                     "evaluation.json (with ground truth) and the effective config (config.yaml,\n"
-                     "rig.yaml) into --out. Exits 1 when the estimator gave up.");
-  p.option("--config", a.config, "estimator tuning YAML", "FILE")
-      .option("--rig", a.rig, "sensor rig YAML or a shipped rig's name (default: the input's rig.yaml, an ASL dataset's sensor.yaml files, or the simulator rig)", "FILE")
-      .option("--input", a.input, "ROS1 bag, sequence folder or ASL dataset (EuRoC: mav0 or its parent)", "PATH")
-      .option("--scenario", a.scenario, "simulator scenario name or YAML instead of --input", "NAME")
-      .repeated("--scenario-set", a.scenario_sets, "override a scenario key (duration_s=30)", "KEY=VALUE")
-      .option("--gt", a.gt, "ground-truth trajectory (TUM, the rig's ground-truth frame)", "FILE")
-      .option("--cameras", a.cameras, "camera subset: all | none | id,id,...", "LIST")
-      .repeated("--set", a.sets, "override a config key (rig keys as rig.a.b=v)", "KEY=VALUE")
-      .option("--out", a.out, "output directory", "DIR");
-  if (!p.parse(args)) return 0;
-  if (a.out.empty()) throw UsageError("--out is required");
-  if (a.input.empty() == a.scenario.empty()) throw UsageError("give exactly one of --input or --scenario");
+// The run itself; returns the exit code and says why it failed in `failure`.
+int run_to_folder(const RunArgs& a, std::string& failure) {
   const runner::InputSpec spec = input_spec(a);
   const runner::RunConfig cfg = runner::load_input_run_config(
       spec, a.config, a.rig.empty() ? std::string() : rig_path(a.rig), default_config_dir(), a.sets);
-  std::filesystem::create_directories(a.out);
   runner::write_effective_config(cfg, a.out);
   runner::OpenedInput in = runner::open_input(spec, cfg);
   const std::vector<common::CameraParams> cameras = in.source->rig().cameras;  // the selection
@@ -89,10 +72,44 @@ int run_run(const Args& args) {
     std::cerr << "emvlio run: no evaluation.json: " << written.no_evaluation << "\n";
   std::cerr << "emvlio run: results in " << a.out << "\n";
   if (r.final_health == odometry::Health::kFailed) {
-    std::cerr << "emvlio run: the estimator gave up: " << r.failure << "\n";
+    failure = "the estimator gave up: " + r.failure;
+    std::cerr << "emvlio run: " << failure << "\n";
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int run_run(const Args& args) {
+  RunArgs a;
+  ArgParser p("run", "Runs the estimator and writes trajectory.tum/.kitti, map.pcd, stats.json,\n"
+                     "evaluation.json (with ground truth) and the effective config (config.yaml,\n"
+                     "rig.yaml) into --out. Exits 1 when the estimator gave up.");
+  p.option("--config", a.config, "estimator tuning YAML", "FILE")
+      .option("--rig", a.rig, "sensor rig YAML or a shipped rig's name (default: the input's rig.yaml, an ASL dataset's sensor.yaml files, or the simulator rig)", "FILE")
+      .option("--input", a.input, "ROS1 bag, sequence folder or ASL dataset (EuRoC: mav0 or its parent)", "PATH")
+      .option("--scenario", a.scenario, "simulator scenario name or YAML instead of --input", "NAME")
+      .repeated("--scenario-set", a.scenario_sets, "override a scenario key (duration_s=30)", "KEY=VALUE")
+      .option("--gt", a.gt, "ground-truth trajectory (TUM, the rig's ground-truth frame)", "FILE")
+      .option("--cameras", a.cameras, "camera subset: all | none | id,id,...", "LIST")
+      .repeated("--set", a.sets, "override a config key (rig keys as rig.a.b=v)", "KEY=VALUE")
+      .option("--out", a.out, "output directory", "DIR")
+      .option("--manifest", a.manifest, "write the files of --out with sizes and SHA-256, the status and the exit code (JSON), on failure too", "FILE");
+  if (!p.parse(args)) return 0;
+  if (a.out.empty()) throw UsageError("--out is required");
+  if (a.input.empty() == a.scenario.empty()) throw UsageError("give exactly one of --input or --scenario");
+  std::filesystem::create_directories(a.out);
+  runner::RunOutcome outcome;
+  try {
+    outcome.exit_code = run_to_folder(a, outcome.failure);
+  } catch (const std::exception& e) {
+    if (!a.manifest.empty()) runner::write_manifest(a.manifest, a.out, {false, 1, e.what()});
+    throw;
+  }
+  outcome.completed = outcome.exit_code == 0;
+  if (!a.manifest.empty()) runner::write_manifest(a.manifest, a.out, outcome);
+  return outcome.exit_code;
 }
 
 }  // namespace emvlio::tools

@@ -13,6 +13,7 @@ const std::vector<Subcommand>& subcommands() {
       {"render", "render a map snapshot to PNG or export a mesh", run_render},
       {"bench", "run the benchmarks (map, lio, render, server)", run_bench},
       {"rig", "rig files: import-kalibr (a Kalibr camchain-imucam.yaml as the rig's cameras), import-asl (an ASL dataset's sensor.yaml files), import-ouster (an Ouster's metadata JSON as the LiDAR)", run_rig},
+      {"sweep", "run a scenario over camera combinations x seeds (here or as a Slurm array) and tabulate", run_sweep},
       {"worker", "run one server job in this process (started by serve)", run_worker},
   };
   return list;

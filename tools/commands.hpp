@@ -33,6 +33,7 @@ int run_render(const Args& args);
 int run_bench(const Args& args);
 int run_rig(const Args& args);
 int run_worker(const Args& args);
+int run_sweep(const Args& args);
 
 // Where the shipped config/ folder is (the source tree this binary was built from).
 std::string default_config_dir();

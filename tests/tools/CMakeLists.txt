@@ -15,7 +15,7 @@ add_test(NAME cli.bad_config_names_key_and_line
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 set_tests_properties(cli.unknown_command_exits_2 cli.unknown_option_exits_2
   cli.bad_config_names_key_and_line PROPERTIES LABELS unit)
-foreach(cmd serve run sim eval render bench register)
+foreach(cmd serve run sim eval render bench register sweep)
   add_test(NAME cli.${cmd}_help COMMAND emvlio ${cmd} --help)
   set_tests_properties(cli.${cmd}_help PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "usage: emvlio ${cmd}")
 endforeach()
@@ -58,3 +58,8 @@ add_test(NAME cli.rig_import_ouster_and_asl
   COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:emvlio> -DREAL=${PROJECT_SOURCE_DIR}/../shared/data/real
           -DOUT=${PROJECT_BINARY_DIR}/test_output -P ${CMAKE_CURRENT_SOURCE_DIR}/rig_import_check.cmake)
 set_tests_properties(cli.rig_import_ouster_and_asl PROPERTIES LABELS unit TIMEOUT 120)
+
+# emvlio sweep (local -j 2 and as a Slurm array run by hand) and run --manifest (issue #18).
+add_test(NAME cli.sweep_local_and_slurm_array
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_check.sh $<TARGET_FILE:emvlio> ${PROJECT_BINARY_DIR}/test_output/sweep)
+set_tests_properties(cli.sweep_local_and_slurm_array PROPERTIES LABELS integration TIMEOUT 600)
