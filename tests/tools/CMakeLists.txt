@@ -63,3 +63,8 @@ set_tests_properties(cli.rig_import_ouster_and_asl PROPERTIES LABELS unit TIMEOU
 add_test(NAME cli.sweep_local_and_slurm_array
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep_check.sh $<TARGET_FILE:emvlio> ${PROJECT_BINARY_DIR}/test_output/sweep)
 set_tests_properties(cli.sweep_local_and_slurm_array PROPERTIES LABELS integration TIMEOUT 600)
+# The same sweep as a job array on a single-node Slurm started by the test (label cluster;
+# also slow, so scripts/test runs it only with --slow; skipped where Slurm cannot start).
+add_test(NAME cluster.sweep_as_a_slurm_array
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_check.sh $<TARGET_FILE:emvlio> ${PROJECT_BINARY_DIR}/test_output/slurm)
+set_tests_properties(cluster.sweep_as_a_slurm_array PROPERTIES LABELS "cluster;slow" TIMEOUT 900 SKIP_RETURN_CODE 77)
