@@ -4,6 +4,7 @@
 #include <chrono>
 #include <thread>
 
+#include "estimator/io/config.hpp"
 #include "estimator/io/dataset_confinement.hpp"
 #include "estimator/io/trajectory_io.hpp"
 #include "runner/run_artifacts.hpp"
@@ -82,6 +83,13 @@ void EstimatorJobRunner::validate(const JobSpec& spec) const {
   const auto names = scenarios();
   if (std::find(names.begin(), names.end(), spec.input) == names.end())
     throw RequestError(400, "input.scenario", "unknown scenario '" + spec.input + "'");
+  if (spec.scenario_overrides.empty()) return;
+  try {  // the scenario file with its overrides, as the job will load it (no world is built)
+    (void)sim::load_scenario(spec.input, job_input_spec(spec, config_dir_).scenario_overrides,
+                             config_dir_ + "/scenarios");
+  } catch (const io::ConfigError& e) {
+    throw RequestError(400, "scenario_config", e.what());
+  }
 }
 
 // Exactly `emvlio run`: the same config, input, loop and artifacts (runner/).

@@ -31,6 +31,7 @@ struct JobSpec {
   // sim_default, as `emvlio run` chooses.
   std::string rig;
   std::vector<std::string> overrides;    // "key.path=value", exactly as --set
+  std::vector<std::string> scenario_overrides;  // "key=value" as --scenario-set (scenarios only)
   std::string cameras = "all";           // all | none | id,id,...
 };
 

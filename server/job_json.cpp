@@ -56,14 +56,24 @@ void parse_input(const json& j, JobSpec& spec) {
 
 // Overrides use the keys of --set; each value is kept as its JSON text, which is valid YAML
 // for the scalars and lists allowed here, so the config loader parses it as --set would.
-void parse_config(const json& j, JobSpec& spec) {
-  if (!j.is_object()) bad("config", "must be an object of key: value overrides");
-  if (j.size() > 200) bad("config", "at most 200 overrides");
+// `field` is config (the tuning and rig, as --set) or scenario_config (as --scenario-set).
+void parse_overrides(const json& j, const std::string& field, std::vector<std::string>& out) {
+  if (!j.is_object()) bad(field, "must be an object of key: value overrides");
+  if (j.size() > 200) bad(field, "at most 200 overrides");
   for (const auto& [key, value] : j.items()) {
-    if (!all_key_chars(key)) bad("config." + key, "key must be letters, digits, _ . -");
-    if (value.is_object() || value.is_null()) bad("config." + key, "must be a scalar or a list");
-    spec.overrides.push_back(key + "=" + dump_json(value));
+    if (!all_key_chars(key)) bad(field + "." + key, "key must be letters, digits, _ . -");
+    if (value.is_object() || value.is_null()) bad(field + "." + key, "must be a scalar or a list");
+    out.push_back(key + "=" + dump_json(value));
   }
+}
+
+json overrides_json(const std::vector<std::string>& overrides) {
+  json out = json::object();
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    out[o.substr(0, eq)] = json::parse(o.substr(eq + 1), nullptr, false);
+  }
+  return out;
 }
 
 void parse_cameras(const json& j, JobSpec& spec) {
@@ -131,11 +141,6 @@ json progress_json(const JobProgress& p) {
 }
 
 json spec_json(const JobSpec& s) {
-  json config = json::object();
-  for (const auto& o : s.overrides) {
-    const auto eq = o.find('=');
-    config[o.substr(0, eq)] = json::parse(o.substr(eq + 1), nullptr, false);
-  }
   json cameras = s.cameras;
   if (s.cameras != "all" && s.cameras != "none") {
     cameras = json::array();
@@ -150,7 +155,8 @@ json spec_json(const JobSpec& s) {
   return {{"name", s.name},
           {"input", {{input_kind_name(s.input_kind), s.input}}},
           {"rig", s.rig},
-          {"config", config},
+          {"config", overrides_json(s.overrides)},
+          {"scenario_config", overrides_json(s.scenario_overrides)},
           {"cameras", cameras}};
 }
 
@@ -232,7 +238,9 @@ JobSpec parse_job_request(const std::string& body) {
       if (!all_key_chars(spec.rig) || spec.rig.find("..") != std::string::npos)
         bad("rig", "must be a rig name (letters, digits, _ -)");
     } else if (key == "config") {
-      parse_config(value, spec);
+      parse_overrides(value, "config", spec.overrides);
+    } else if (key == "scenario_config") {
+      parse_overrides(value, "scenario_config", spec.scenario_overrides);
     } else if (key == "cameras") {
       parse_cameras(value, spec);
     } else if (key == "name") {
@@ -241,10 +249,12 @@ JobSpec parse_job_request(const std::string& body) {
       for (unsigned char c : spec.name)
         if (c < 0x20) bad("name", "must not contain control characters");
     } else {
-      bad(key, "unknown field (expected input, rig, config, cameras, name)");
+      bad(key, "unknown field (expected input, rig, config, scenario_config, cameras, name)");
     }
   }
   if (!has_input) bad("input", "is required");
+  if (!spec.scenario_overrides.empty() && spec.input_kind != InputKind::kScenario)
+    bad("scenario_config", "only with input.scenario");
   return spec;
 }
 
@@ -279,6 +289,7 @@ std::string job_record_to_json(const JobInfo& info) {
   json j = job_json(info);
   j["artifact_names"] = info.artifacts;
   j["overrides"] = info.spec.overrides;
+  j["scenario_overrides"] = info.spec.scenario_overrides;
   j["cameras_raw"] = info.spec.cameras;
   j["evaluation_text"] = info.evaluation_json ? json(*info.evaluation_json) : json(nullptr);
   return dump_json(j);
@@ -342,6 +353,7 @@ JobInfo job_record_from_json(const std::string& text) {
   info.spec.input = input.begin().value().get<std::string>();
   info.spec.rig = j.value("rig", std::string());
   info.spec.overrides = j.value("overrides", std::vector<std::string>{});
+  info.spec.scenario_overrides = j.value("scenario_overrides", std::vector<std::string>{});
   info.spec.cameras = j.value("cameras_raw", std::string("all"));
   info.state = job_state_from_name(j.at("state").get<std::string>());
   info.error = j.value("error", std::string());

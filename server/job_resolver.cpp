@@ -78,6 +78,7 @@ runner::InputSpec job_input_spec(const JobSpec& spec, const std::string& config_
   }
   input.input = spec.input;
   input.cameras = spec.cameras;
+  for (const auto& o : spec.scenario_overrides) input.scenario_overrides.push_back(io::parse_override(o));
   input.scenarios_dir = config_dir + "/scenarios";
   return input;
 }

@@ -1,6 +1,6 @@
 add_executable(emvlio
   main.cpp args.cpp commands.cpp
-  cmd_serve.cpp cmd_run.cpp cmd_sim.cpp cmd_eval.cpp cmd_register.cpp cmd_render.cpp cmd_bench.cpp cmd_rig.cpp cmd_worker.cpp cmd_tracks.cpp cmd_sweep.cpp
+  cmd_serve.cpp cmd_run.cpp cmd_sim.cpp cmd_eval.cpp cmd_register.cpp cmd_render.cpp cmd_bench.cpp cmd_rig.cpp cmd_worker.cpp cmd_tracks.cpp cmd_sweep.cpp sweep_server.cpp
   bench/bench_suites.cpp
   bench/bench_sim.cpp
   bench/bench_map.cpp)

@@ -3,6 +3,7 @@
 //   emvlio sweep --scenario S --cameras none,front,all --seeds 1..5 --out DIR [-j N]
 //       runs them here, N at a time, then prints the table;
 //   ... --slurm   writes DIR/sweep.sbatch (one array task per run) instead of running;
+//   ... --server URL   submits the runs as jobs to an emvlio server and fetches their results;
 //   emvlio sweep --task K --out DIR   runs the K-th (what each array task does);
 //   emvlio sweep --collect DIR   the table (mean ± std over seeds), also DIR/table.md, .csv.
 #include <spawn.h>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -23,6 +25,7 @@
 #include "runner/sweep.hpp"
 #include "tools/args.hpp"
 #include "tools/commands.hpp"
+#include "tools/sweep_server.hpp"
 
 extern char** environ;
 
@@ -32,7 +35,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SweepArgs {
-  std::string scenario, input, cameras = "all", seeds, rig, config, out, collect, task;
+  std::string scenario, input, cameras = "all", seeds, rig, config, out, collect, task, server, token;
   std::vector<std::string> sets, scenario_sets;
   int jobs = 1;
   bool slurm = false;
@@ -163,6 +166,8 @@ int run_sweep(const Args& args) {
       .option("--out", a.out, "sweep folder (sweep.json, runs/, table.md)", "DIR")
       .option("-j", a.jobs, "runs at once when running here (default 1)")
       .flag("--slurm", a.slurm, "write OUT/sweep.sbatch (a Slurm job array) instead of running")
+      .option("--server", a.server, "submit the runs as jobs to this emvlio server (scenarios only)", "URL")
+      .option("--token", a.token, "the server's token (default: $EMVLIO_TOKEN)", "TOKEN")
       .option("--task", a.task, "run the K-th run (0-based) of the sweep folder --out", "K")
       .option("--collect", a.collect, "tabulate the runs of a sweep folder", "DIR");
   if (!p.parse(args)) return 0;
@@ -191,6 +196,13 @@ int run_sweep(const Args& args) {
     std::cout << "emvlio sweep: " << runs.size() << " runs; submit with: sbatch " << a.out << "/sweep.sbatch\n"
               << "then: emvlio sweep --collect " << a.out << "\n";
     return 0;
+  }
+  if (!a.server.empty()) {
+    const char* env = std::getenv("EMVLIO_TOKEN");
+    const SweepServer server{a.server, a.token.empty() && env ? env : a.token, a.rig};
+    const int failed = run_on_server(a.out, spec, runs, server);
+    const int table = collect(a.out);
+    return failed || table ? 1 : 0;
   }
   const int failed = run_locally(a.out, runs, a.jobs);
   const int table = collect(a.out);

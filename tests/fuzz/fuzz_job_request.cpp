@@ -40,7 +40,8 @@ void fuzz_request(const std::string& text) {
   const JobInfo back = job_record_from_json(job_record_to_json(info));
   check(back.spec.name == spec.name && back.spec.input == spec.input &&
         back.spec.input_kind == spec.input_kind && back.spec.rig == spec.rig &&
-        back.spec.overrides == spec.overrides && back.spec.cameras == spec.cameras);
+        back.spec.overrides == spec.overrides && back.spec.scenario_overrides == spec.scenario_overrides &&
+        back.spec.cameras == spec.cameras);
 }
 
 void fuzz_guards(const std::string& text) {

@@ -67,5 +67,32 @@ TEST(ServerEstimatorJob, CiScenarioFromPostToCompletedWithArtifacts) {
   EXPECT_TRUE(png[0] == png[1]) << "the final snapshot of the same job must be byte-identical";
 }
 
+// scenario_config: the scenario's keys as --scenario-set gives them (a sweep's seeds and
+// durations); checked against the scenario file at submission.
+TEST(ServerEstimatorJob, ScenarioConfigOverridesTheScenarioKeys) {
+  const std::string dir = test_dir("estimator_job_scenario_config");
+  auto app = start_estimator_server(dir);
+  httplib::Client cli(app->base_url());
+  auto bad = cli.Post("/api/jobs", R"({"input": {"scenario": "ci_quad"}, "scenario_config": {"no_such_key": 1}})",
+                      "application/json");
+  EXPECT_EQ(bad->status, 400) << bad->body;
+  EXPECT_NE(bad->body.find("\"field\":\"scenario_config\""), std::string::npos) << bad->body;
+  EXPECT_NE(bad->body.find("no_such_key"), std::string::npos) << bad->body;
+  auto r = cli.Post("/api/jobs",
+                    R"({"input": {"scenario": "ci_quad"}, "scenario_config": {"duration_s": 2, "seed": 5}, "cameras": "none"})",
+                    "application/json");
+  ASSERT_EQ(r->status, 202) << r->body;
+  const std::string id = id_of(r->body);
+  ASSERT_TRUE(wait_for(cli, "/api/jobs/" + id, [](const std::string& b) {
+    return state_of(b) == "completed" || state_of(b) == "failed";
+  }, 300.0));
+  const auto info = nlohmann::json::parse(cli.Get(("/api/jobs/" + id).c_str())->body);
+  ASSERT_EQ(info["state"], "completed") << info.dump();
+  EXPECT_EQ(info["scenario_config"]["seed"], 5);
+  EXPECT_LE(info["progress"]["scans_processed"].get<int>(), 21);  // 2 s at 10 Hz, not ci_quad's 10 s
+  EXPECT_GE(info["progress"]["scans_processed"].get<int>(), 15);
+  app->stop();
+}
+
 }  // namespace
 }  // namespace emvlio::server::testing

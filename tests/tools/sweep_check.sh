@@ -2,8 +2,9 @@
 # emvlio sweep and the batch contract on the real binary (issue #18): a local sweep (-j 2) of
 # ci_quad over two camera combinations x two seeds; every run's manifest lists its folder's
 # files with sha256sum's checksums; the Slurm array script, run as Slurm would (each task with
-# its SLURM_ARRAY_TASK_ID), gives the same runs; --collect tabulates them; a run that fails
-# leaves a manifest saying so and exits 1.
+# its SLURM_ARRAY_TASK_ID), gives the same runs; so does --server (jobs of an `emvlio serve`
+# started here); --collect tabulates them; a run that fails leaves a manifest saying so and
+# exits 1.
 #   sweep_check.sh EMVLIO OUT
 set -euo pipefail
 emvlio=$1
@@ -42,6 +43,20 @@ grep -q '^| none | 2 / 2 |' "$out/slurm.txt" || fail "the array's runs were not 
 # The same seed through either path: the same trajectory.
 cmp -s "$out/local/runs/none_seed1/trajectory.tum" "$out/slurm/runs/none_seed1/trajectory.tum" \
   || fail "the array task and the local run differ"
+
+port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+"$emvlio" serve --port "$port" --data-dir "$out/server" --quiet > "$out/server.log" 2>&1 &
+server=$!
+trap 'kill $server 2> /dev/null || true' EXIT
+for _ in $(seq 50); do curl -sf "http://127.0.0.1:$port/readyz" > /dev/null && break; sleep 0.2; done
+"$emvlio" sweep --server "http://127.0.0.1:$port" --scenario ci_quad --scenario-set duration_s=2 --cameras none,front+left \
+  --seeds 1..2 --out "$out/remote" > "$out/remote.txt" 2> "$out/remote.err" || fail "server sweep exited $?: $(tail -3 "$out/remote.err")"
+grep -q '^| front+left | 2 / 2 |' "$out/remote.txt" || fail "the server's runs were not collected"
+for run in none_seed1 front+left_seed2; do
+  cmp -s "$out/local/runs/$run/trajectory.tum" "$out/remote/runs/$run/trajectory.tum" \
+    || fail "$run: the server's job and the local run differ"
+done
+kill $server
 
 set +e
 "$emvlio" run --input "$out/nowhere" --out "$out/bad" --manifest "$out/bad.json" 2> /dev/null
