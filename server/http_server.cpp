@@ -2,6 +2,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -56,6 +57,13 @@ std::string mime_for(const std::string& name) {
   if (ext == ".svg") return "image/svg+xml";
   if (ext == ".png") return "image/png";
   return "application/octet-stream";
+}
+
+// Content-Length above `limit` (digits only; anything else is left to httplib's parser).
+bool declared_length_over(const httplib::Request& req, std::int64_t limit) {
+  const std::string text = req.get_header_value("Content-Length");
+  if (text.empty() || text.size() > 19 || !std::all_of(text.begin(), text.end(), ::isdigit)) return false;
+  return std::stoull(text) > static_cast<unsigned long long>(limit);
 }
 
 }  // namespace
@@ -152,8 +160,15 @@ void HttpServer::Impl::configure() {
                               {"Content-Security-Policy",
                                "default-src 'self'; img-src 'self' data: blob:; object-src 'none'; "
                                "base-uri 'none'; frame-ancestors 'none'; form-action 'self'"}});
-  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+  server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     t_trace = RequestTrace{&req, "unmatched", std::chrono::steady_clock::now()};
+    // A declared body over the limit is refused before a byte of it is read: httplib would
+    // read (skip) all of it first, holding the thread until the client stops (finding 2).
+    if (declared_length_over(req, params.max_body_bytes)) {
+      res.set_header("Connection", "close");
+      send_error(res, RequestError(413, "", "the body is over max_body_bytes (" + std::to_string(params.max_body_bytes) + ")"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // One range per request: "bytes=0-,0-,..." made a 2 MB file a 215 MB response (finding 5).
     if (req.ranges.size() > 1) {
       send_error(res, RequestError(416, "Range", "one range per request"));

@@ -77,5 +77,27 @@ TEST(SlowClients, TheListenBacklogIsTheConfiguredOne) {
   EXPECT_EQ(send_q, std::min(300L, cap)) << testing::slurp(out);
 }
 
+// A claimed Content-Length over max_body_bytes is refused from the head alone: 413 at once
+// (it held the thread until the read timeout while httplib skipped the body that never came).
+TEST(SlowClients, AnOverLimitContentLengthIs413WithoutWaitingForTheBody) {
+  const std::string dir = test_dir("slow_clients_413");
+  ServerProcess server(kBin, dir, dir + "/datasets", {});
+  const int fd = connect_to(port_of(server.url()));
+  ASSERT_GE(fd, 0);
+  const std::string head = "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                           "Content-Length: 1000000000\r\n\r\n{";
+  ASSERT_EQ(send(fd, head.data(), head.size(), 0), static_cast<ssize_t>(head.size()));
+  timeval limit{2, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
+  const auto start = std::chrono::steady_clock::now();
+  char buf[512] = {};
+  const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  close(fd);
+  ASSERT_GT(n, 0) << "no answer within 2 s";
+  EXPECT_EQ(std::string(buf).substr(0, 12), "HTTP/1.1 413") << buf;
+  EXPECT_LT(waited, 1.0);
+}
+
 }  // namespace
 }  // namespace emvlio::server
