@@ -129,7 +129,27 @@ void HttpServer::Impl::route(const std::string& pattern, const std::string& labe
     };
   };
   server.Get(pattern, wrap(get));
-  server.Post(pattern, wrap(post));
+  // POST bodies are read here, up to max_body_bytes, chunked or not: over the limit is a 413
+  // at the first byte too many (httplib read a chunked body whole, then answered 400).
+  server.Post(pattern, [this, label, handler = wrap(post)](const httplib::Request& req, httplib::Response& res,
+                                                          const httplib::ContentReader& reader) {
+    std::string body;
+    bool over = false;
+    const auto limit = static_cast<std::size_t>(params.max_body_bytes);
+    const bool read = reader([&](const char* data, std::size_t n) {
+      over = body.size() + n > limit;
+      if (!over) body.append(data, n);
+      return !over;
+    });
+    if (over || !read) {
+      t_trace.route = label;
+      res.set_header("Connection", "close");
+      return send_error(res, over ? RequestError(413, "", "the body is over max_body_bytes (" + std::to_string(limit) + ")")
+                                  : RequestError(400, "", "the body could not be read"));
+    }
+    const_cast<httplib::Request&>(req).body = std::move(body);  // httplib's own, non-const request
+    handler(req, res);
+  });
   server.Delete(pattern, wrap(del));
   server.Put(pattern, wrap(nullptr));
   server.Patch(pattern, wrap(nullptr));

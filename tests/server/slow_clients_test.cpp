@@ -99,5 +99,44 @@ TEST(SlowClients, AnOverLimitContentLengthIs413WithoutWaitingForTheBody) {
   EXPECT_LT(waited, 1.0);
 }
 
+// A chunked body over max_body_bytes is 413 too, at the chunk that passes the limit (it was
+// read whole and answered 400); a small chunked body is still a job. Raw sockets, 2 s each.
+std::string chunked_exchange(int port, const std::string& body) {
+  const int fd = connect_to(port);
+  if (fd < 0) return "";
+  timeval limit{2, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
+  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &limit, sizeof limit);
+  std::string out = "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                    "Transfer-Encoding: chunked\r\nConnection: close\r\n\r\n";
+  char size[32];
+  for (std::size_t at = 0; at < body.size(); at += 16384) {
+    const std::string piece = body.substr(at, 16384);
+    std::snprintf(size, sizeof size, "%zx\r\n", piece.size());
+    out += size + piece + "\r\n";
+  }
+  out += "0\r\n\r\n";
+  for (std::size_t done = 0; done < out.size();) {
+    const ssize_t n = send(fd, out.data() + done, out.size() - done, MSG_NOSIGNAL);
+    if (n <= 0) break;  // the server may stop reading once it has answered
+    done += static_cast<std::size_t>(n);
+  }
+  char buf[512] = {};
+  const ssize_t n = recv(fd, buf, sizeof buf - 1, 0);
+  close(fd);
+  return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";
+}
+
+TEST(SlowClients, AnOverLimitChunkedBodyIs413AndASmallOneIsAccepted) {
+  const std::string dir = test_dir("slow_clients_chunked");
+  ServerProcess server(kBin, dir, dir + "/datasets", {});
+  const int port = port_of(server.url());
+  const std::string big = chunked_exchange(port, std::string(200000, ' '));
+  EXPECT_EQ(big.substr(0, 12), "HTTP/1.1 413") << big;
+  const std::string small = chunked_exchange(
+      port, R"({"input": {"scenario": "ci_quad"}, "cameras": "none", "scenario_config": {"duration_s": 1}})");
+  EXPECT_EQ(small.substr(0, 12), "HTTP/1.1 202") << small;
+}
+
 }  // namespace
 }  // namespace emvlio::server
