@@ -36,13 +36,9 @@ int parse_int(const std::string& text, const std::string& whole) {
 std::string cameras_argument(const std::string& entry) {
   if (entry == "all" || entry == "none") return entry;
   std::string out;
-  std::size_t begin = 0;
-  while (begin <= entry.size()) {
-    const std::size_t end = std::min(entry.find('+', begin), entry.size());
-    const std::string id = entry.substr(begin, end - begin);
+  for (const auto& id : split_list(entry, '+')) {
     if (!common::is_plain_name(id)) throw std::invalid_argument("--cameras: '" + entry + "' is not all, none or id+id+...");
     out += (out.empty() ? "" : ",") + id;
-    begin = end + 1;
   }
   return out;
 }
@@ -85,6 +81,17 @@ void mean_std(const std::vector<double>& v, double& mean, double& std) {
 
 }  // namespace
 
+std::vector<std::string> split_list(const std::string& text, char separator) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = text.find(separator, begin);
+    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+    if (end == std::string::npos) return out;
+    begin = end + 1;
+  }
+}
+
 std::vector<int> parse_seeds(const std::string& text) {
   std::vector<int> out;
   if (const auto dots = text.find(".."); dots != std::string::npos) {
@@ -93,12 +100,7 @@ std::vector<int> parse_seeds(const std::string& text) {
     for (int s = a; s <= b; ++s) out.push_back(s);
     return out;
   }
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
-    out.push_back(parse_int(text.substr(begin, end - begin), text));
-    begin = end + 1;
-  }
+  for (const auto& piece : split_list(text, ',')) out.push_back(parse_int(piece, text));
   return out;
 }
 

@@ -26,6 +26,9 @@ struct SweepRun {
   std::vector<std::string> args;  // of `emvlio run`, without --out and --manifest
 };
 
+// The pieces of `text` between the separators ("a,,b" -> a, "", b; "" -> one empty piece).
+std::vector<std::string> split_list(const std::string& text, char separator);
+
 // "1..5" or "1,4,9" (throws std::invalid_argument naming the text).
 std::vector<int> parse_seeds(const std::string& text);
 // Every camera entry x seed, in that order. Throws std::invalid_argument on a bad spec.

@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <climits>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -41,23 +40,7 @@ struct SweepArgs {
   bool slurm = false;
 };
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t begin = 0;
-  while (begin <= text.size()) {
-    const std::size_t end = std::min(text.find(',', begin), text.size());
-    out.push_back(text.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  return out;
-}
-
-std::string self_executable() {
-  char buf[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find this program's path (/proc/self/exe)");
-  return std::string(buf, static_cast<std::size_t>(n));
-}
+std::string self_executable() { return fs::read_symlink("/proc/self/exe").string(); }
 
 std::vector<std::string> run_command(const std::string& dir, const runner::SweepRun& run) {
   const std::string folder = runner::run_folder(dir, run);
@@ -184,7 +167,7 @@ int run_sweep(const Args& args) {
   spec.scenario_sets = a.scenario_sets;
   std::vector<runner::SweepRun> runs;
   try {
-    spec.cameras = split_list(a.cameras);
+    spec.cameras = runner::split_list(a.cameras, ',');
     if (!a.seeds.empty()) spec.seeds = runner::parse_seeds(a.seeds);
     runs = runner::expand_sweep(spec);
   } catch (const std::invalid_argument& e) {

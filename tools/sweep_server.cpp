@@ -35,13 +35,7 @@ json job_request(const runner::SweepSpec& spec, const runner::SweepRun& run, con
   if (run.cameras == "all" || run.cameras == "none") {
     body["cameras"] = run.cameras;
   } else {
-    json ids = json::array();
-    for (std::size_t b = 0; b <= run.cameras.size();) {
-      const std::size_t e = std::min(run.cameras.find(',', b), run.cameras.size());
-      ids.push_back(run.cameras.substr(b, e - b));
-      b = e + 1;
-    }
-    body["cameras"] = ids;
+    body["cameras"] = runner::split_list(run.cameras, ',');
   }
   for (const auto& kv : spec.sets) add_override(body["config"], kv);
   for (const auto& kv : spec.scenario_sets) add_override(body["scenario_config"], kv);
