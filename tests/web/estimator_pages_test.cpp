@@ -5,6 +5,7 @@
 //  - a running quad_hard job held at 20 s, inside the front camera's saturation window: three
 //    panels, the front one's badge "blind: saturated".
 // DOM checks, and screenshots against goldens (tests/web/golden/, shown in the README).
+#include <cstdio>
 #include <regex>
 
 #include "server/snapshot_scene.hpp"
@@ -82,6 +83,7 @@ TEST(WebEstimatorPages, FinishedCiQuadJobsAlignedAndCompared) {
   const std::string dom = dump_dom(chromium, dir + "/profile-dom", url);
   EXPECT_NE(dom.find("data-aligned=\"se3\""), std::string::npos) << dom.substr(0, 3000);
   const double gap = number_attribute(dom, "data-gap-px");
+  std::printf("aligned x-y plot: largest estimate-to-ground-truth gap %.1f px\n", gap);
   EXPECT_GE(gap, 0.0) << "the page measured no gap";
   EXPECT_LT(gap, 3.0) << "aligned estimate and ground truth must overlap within a few pixels";
   EXPECT_GT(number_attribute(dom, "data-points"), 50.0) << "APE over time has too few points";
