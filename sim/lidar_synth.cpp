@@ -20,12 +20,20 @@ LidarSynthesizer::LidarSynthesizer(const Trajectory& trajectory, const RayCaster
     const double az = kPi - 2.0 * kPi * c / lidar_.columns;
     azimuth_cos_sin.emplace_back(std::cos(az), std::sin(az));
   }
-  rays_.reserve(static_cast<std::size_t>(lidar_.rings) * static_cast<std::size_t>(lidar_.columns));
+  // Each ring's fixed elevation error (a calibration error of the sensor), drawn from its own
+  // generator so that the per-scan draws stay the same whatever its size.
+  std::mt19937_64 calibration_rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  std::normal_distribution<double> N(0.0, noise.lidar_elevation_error_rad);
+  const std::size_t n = static_cast<std::size_t>(lidar_.rings) * static_cast<std::size_t>(lidar_.columns);
+  rays_.reserve(n);
+  true_rays_.reserve(n);
   for (int r = 0; r < lidar_.rings; ++r) {
     const double el = elevations[static_cast<std::size_t>(r)];
+    const double true_el = el + (noise.lidar_elevation_error_rad > 0.0 ? N(calibration_rng) : 0.0);
     for (int c = 0; c < lidar_.columns; ++c) {
       const Eigen::Vector2d& cs = azimuth_cos_sin[static_cast<std::size_t>(c)];
       rays_.emplace_back(std::cos(el) * cs.x(), std::cos(el) * cs.y(), std::sin(el));
+      true_rays_.emplace_back(std::cos(true_el) * cs.x(), std::cos(true_el) * cs.y(), std::sin(true_el));
     }
   }
 }
@@ -43,7 +51,9 @@ Eigen::Vector3d LidarSynthesizer::ray(int ring, int column) const {
 RayResult LidarSynthesizer::shoot(const Eigen::Isometry3d& T_world_lidar, int r, int c,
                                   const RayDraws& u) const {
   RayResult out;
-  const Eigen::Vector3d d = T_world_lidar.linear() * ray(r, c);
+  const Eigen::Vector3d d = T_world_lidar.linear() *
+                            true_rays_[static_cast<std::size_t>(r) * static_cast<std::size_t>(lidar_.columns) +
+                                       static_cast<std::size_t>(c)];
   const RayHit hit = caster_.cast(T_world_lidar.translation(), d, 1e-3, lidar_.max_range_m);
   if (u.spurious < noise_.lidar_spurious_rate) {
     const double far = std::min(hit.hit ? hit.range : lidar_.max_range_m, noise_.lidar_spurious_max_range_m);

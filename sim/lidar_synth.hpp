@@ -52,7 +52,10 @@ class LidarSynthesizer {
   const RayCaster& caster_;
   common::LidarParams lidar_;
   SensorNoiseParams noise_;
-  std::vector<Eigen::Vector3d> rays_;  // ray(r, c) at r * columns + c, computed once
+  // The nominal ray(r, c) at r * columns + c, along which points are reported, and the ray
+  // the beam really travels (they differ by the ring's elevation error), computed once.
+  std::vector<Eigen::Vector3d> rays_;
+  std::vector<Eigen::Vector3d> true_rays_;
   std::mt19937_64 rng_;
   std::vector<RayDraws> draws_;    // per-scan scratch, reused (2 MB at 64 x 1024)
   std::vector<RayResult> grid_;

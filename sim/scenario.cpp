@@ -47,6 +47,11 @@ std::vector<double> default_waypoints(const WorldParams& w) {
       const double x = w.length_m / 4, y = w.width_m / 4;
       return {-x, -y, x, -y, x, y, -x, y};
     }
+    case WorldKind::kCampus: {  // the streets round the first block
+      const double px = w.length_m + w.street_width_m, py = w.width_m + w.street_width_m;
+      const double x0 = -0.5 * w.blocks_x * px, y0 = -0.5 * w.blocks_y * py;
+      return {x0, y0, x0 + px, y0, x0 + px, y0 + py, x0, y0 + py};
+    }
   }
   return {};
 }

@@ -11,24 +11,33 @@
 
 namespace emvlio::sim {
 
-enum class WorldKind { kQuad, kCorridor, kOpenField };
+enum class WorldKind { kQuad, kCorridor, kOpenField, kCampus };
 
 inline const common::ChoiceNames<WorldKind> kWorldKindNames = {
     {"quad", WorldKind::kQuad},
     {"corridor", WorldKind::kCorridor},
-    {"open_field", WorldKind::kOpenField}};
+    {"open_field", WorldKind::kOpenField},
+    {"campus", WorldKind::kCampus}};
 
 // The procedural world. Its layout depends only on these values (and world.seed), never on the
 // sensor seed, so one scenario is one world.
 struct WorldParams {
   WorldKind kind = WorldKind::kQuad;
   int seed = 1;
-  double length_m = 40.0;  // quad: courtyard x extent; corridor: length; field: x extent
-  double width_m = 30.0;   // quad: courtyard y extent; corridor: width; field: y extent
-  double height_m = 12.0;  // quad: façade height; corridor: ceiling height
-  int trees = 6;           // crowns are loose leaf triangles: sparse LiDAR clutter
+  // quad: courtyard x extent; corridor: length; field: x extent; campus: one block's x extent
+  double length_m = 40.0;
+  double width_m = 30.0;   // the y extents of the same
+  double height_m = 12.0;  // quad: façade height; corridor: ceiling; campus: tallest building
+  int trees = 6;           // crowns are loose leaf triangles (campus: mean per 100 m of kerb)
   int bushes = 10;
   int pillars = 8;         // an arcade of pillars along the north façade (quad)
+  int blocks_x = 3;        // campus: blocks along x and y, and the streets between them
+  int blocks_y = 2;
+  double street_width_m = 12.0;
+  double cars = 4.0;       // campus: mean parked cars per 100 m of kerb
+  // campus: share of buildings with flat curtain walls (glass or concrete, no recesses): the
+  // LiDAR sees one plane, and a street between two of them constrains nothing along it.
+  double flat_facade_fraction = 0.0;
   double kerb_height_m = 0.15;
   double white_wall_fraction = 0.2;  // share of façade panels that are texture-less white
   int texture_size_px = 256;
@@ -44,6 +53,11 @@ struct WorldParams {
     v.field("trees", trees, common::Limits<int>{0, 200});
     v.field("bushes", bushes, common::Limits<int>{0, 500});
     v.field("pillars", pillars, common::Limits<int>{0, 100});
+    v.field("blocks_x", blocks_x, common::Limits<int>{1, 20});
+    v.field("blocks_y", blocks_y, common::Limits<int>{1, 20});
+    v.field("street_width_m", street_width_m, common::Limits<double>{4.0, 100.0});
+    v.field("cars", cars, common::Limits<double>{0.0, 20.0});
+    v.field("flat_facade_fraction", flat_facade_fraction, common::kUnitInterval);
     v.field("kerb_height_m", kerb_height_m, common::Limits<double>{0.0, 1.0});
     v.field("white_wall_fraction", white_wall_fraction, common::kUnitInterval);
     v.field("texture_size_px", texture_size_px, common::Limits<int>{16, 4096});
@@ -102,6 +116,10 @@ struct SensorNoiseParams {
   Eigen::Vector3d imu_initial_acc_bias = Eigen::Vector3d::Zero();   // m/s^2
   Eigen::Vector3d imu_initial_gyro_bias = Eigen::Vector3d::Zero();  // rad/s
   double lidar_range_noise_m = 0.01;       // sigma of the range error
+  // Sigma of each ring's fixed elevation error: the beam leaves at its nominal angle plus this
+  // ring's error, the point is reported along the nominal angle (an intrinsic calibration
+  // error; VLP-16: vertical angles are factory-calibrated to about ±0.1-0.2 deg).
+  double lidar_elevation_error_rad = 0.0;
   double lidar_grazing_cos = 0.1;          // returns with |cos(incidence)| below this may drop
   double lidar_spurious_rate = 0.002;      // share of rays with a dust/speckle return
   double lidar_spurious_max_range_m = 8.0;  // spurious returns lie between min range and this
@@ -113,6 +131,7 @@ struct SensorNoiseParams {
     v.field("imu_initial_acc_bias", imu_initial_acc_bias, common::Limits<double>{-5.0, 5.0});
     v.field("imu_initial_gyro_bias", imu_initial_gyro_bias, common::Limits<double>{-1.0, 1.0});
     v.field("lidar_range_noise_m", lidar_range_noise_m, common::Limits<double>{0.0, 1.0});
+    v.degrees("lidar_elevation_error_deg", lidar_elevation_error_rad, common::Limits<double>{0.0, 2.0});
     v.field("lidar_grazing_cos", lidar_grazing_cos, common::kUnitInterval);
     v.field("lidar_spurious_rate", lidar_spurious_rate, common::kUnitInterval);
     v.field("lidar_spurious_max_range_m", lidar_spurious_max_range_m,

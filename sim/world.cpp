@@ -17,6 +17,7 @@ World build_world(const WorldParams& params) {
     case WorldKind::kQuad: return build_quad_world(params);
     case WorldKind::kCorridor: return build_corridor_world(params);
     case WorldKind::kOpenField: return build_open_field_world(params);
+    case WorldKind::kCampus: return build_campus_world(params);
   }
   return build_quad_world(params);
 }

@@ -21,6 +21,7 @@ class WorldAssembler {
   // A far sky box (cameras only) of half-size half_m around the origin.
   void sky(double half_m);
   void extend_bounds(const Eigen::Vector3d& p) { bounds_.extend(p); }
+  const Eigen::AlignedBox3d& bounds() const { return bounds_; }
   World take();
 
  private:
@@ -37,5 +38,6 @@ class WorldAssembler {
 World build_quad_world(const WorldParams& params);
 World build_corridor_world(const WorldParams& params);
 World build_open_field_world(const WorldParams& params);
+World build_campus_world(const WorldParams& params);
 
 }  // namespace emvlio::sim

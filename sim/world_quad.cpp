@@ -4,72 +4,12 @@
 // |y| < width/2, ground at z = 0.
 #include <cmath>
 
-#include "sim/world_builders.hpp"
+#include "sim/world_facade.hpp"
 
 namespace emvlio::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kWingDepth = 10.0;
-
-// A façade seen from the courtyard: s runs along u from a, z up, depth goes into the building.
-struct Facade {
-  Eigen::Vector3d a, u, n;
-  double length;
-  Eigen::Vector3d at(double s, double z, double depth = 0.0) const {
-    return a + s * u + Eigen::Vector3d(0, 0, z) - depth * n;
-  }
-};
-
-void rect(MeshBuilder b, const Facade& f, double s0, double s1, double z0, double z1, double depth) {
-  if (s1 - s0 < 1e-6 || z1 - z0 < 1e-6) return;
-  b.quad(f.at(s0, z0, depth), f.at(s1, z0, depth), f.at(s1, z1, depth), f.at(s0, z1, depth));
-}
-
-// A panel [s0,s1]x[z0,z1] with a recessed opening [os0,os1]x[oz0,oz1]: surround, four reveals
-// (the LiDAR's edges and corners) and a back face showing one full repeat of `back`.
-void opening(WorldAssembler& w, TextureKind wall, TextureKind back, const Facade& f, double s0,
-             double s1, double z0, double z1, double os0, double os1, double oz0, double oz1,
-             double depth) {
-  rect(w.solid(wall), f, s0, os0, z0, z1, 0.0);
-  rect(w.solid(wall), f, os1, s1, z0, z1, 0.0);
-  rect(w.solid(wall), f, os0, os1, z0, oz0, 0.0);
-  rect(w.solid(wall), f, os0, os1, oz1, z1, 0.0);
-  MeshBuilder r = w.solid(TextureKind::kConcrete, 1.0);
-  r.quad(f.at(os0, oz0, 0), f.at(os0, oz0, depth), f.at(os0, oz1, depth), f.at(os0, oz1, 0));
-  r.quad(f.at(os1, oz0, depth), f.at(os1, oz0, 0), f.at(os1, oz1, 0), f.at(os1, oz1, depth));
-  r.quad(f.at(os0, oz1, 0), f.at(os0, oz1, depth), f.at(os1, oz1, depth), f.at(os1, oz1, 0));
-  if (oz0 > z0) r.quad(f.at(os0, oz0, depth), f.at(os0, oz0, 0), f.at(os1, oz0, 0), f.at(os1, oz0, depth));
-  w.solid(back).quad_uv(f.at(os0, oz0, depth), f.at(os1, oz0, depth), f.at(os1, oz1, depth),
-                        f.at(os0, oz1, depth), {0, 0}, {1, 1});
-}
-
-// The wall around an arch of half-width r centred at sc springing at hs, at `depth`.
-void arch_surround(MeshBuilder b, const Facade& f, double s0, double s1, double z1, double sc,
-                   double r, double hs, double depth, int segments) {
-  rect(b, f, s0, sc - r, 0.0, z1, depth);
-  rect(b, f, sc + r, s1, 0.0, z1, depth);
-  for (int i = 0; i < segments; ++i) {
-    const double t0 = kPi * (1.0 - static_cast<double>(i) / segments);
-    const double t1 = kPi * (1.0 - static_cast<double>(i + 1) / segments);
-    const double x0 = sc + r * std::cos(t0), x1 = sc + r * std::cos(t1);
-    b.quad(f.at(x0, hs + r * std::sin(t0), depth), f.at(x1, hs + r * std::sin(t1), depth),
-           f.at(x1, z1, depth), f.at(x0, z1, depth));
-  }
-}
-
-// The passage through the wing under the arch: side walls and the barrel vault.
-void arch_passage(MeshBuilder b, const Facade& f, double sc, double r, double hs, int segments) {
-  b.quad(f.at(sc - r, 0, 0), f.at(sc - r, 0, kWingDepth), f.at(sc - r, hs, kWingDepth), f.at(sc - r, hs, 0));
-  b.quad(f.at(sc + r, 0, kWingDepth), f.at(sc + r, 0, 0), f.at(sc + r, hs, 0), f.at(sc + r, hs, kWingDepth));
-  for (int i = 0; i < segments; ++i) {
-    const double t0 = kPi * (1.0 - static_cast<double>(i) / segments);
-    const double t1 = kPi * (1.0 - static_cast<double>(i + 1) / segments);
-    const double x0 = sc + r * std::cos(t0), x1 = sc + r * std::cos(t1);
-    const double z0 = hs + r * std::sin(t0), z1 = hs + r * std::sin(t1);
-    b.quad(f.at(x0, z0, 0), f.at(x0, z0, kWingDepth), f.at(x1, z1, kWingDepth), f.at(x1, z1, 0));
-  }
-}
 
 struct WingStyle {
   TextureKind wall;
@@ -79,47 +19,26 @@ struct WingStyle {
 
 void wing(WorldAssembler& w, const WorldParams& p, const Facade& f, const WingStyle& style,
           std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  const int bays = std::max(1, static_cast<int>(f.length / 4.0));
-  const int floors = std::max(1, static_cast<int>(p.height_m / 3.5));
-  const double bw = f.length / bays, fh = p.height_m / floors;
-  const int arch_bay = style.arch ? bays / 2 : -1;
-  const double r = std::min(0.4 * bw, 1.8), hs = std::min(2.6, 2.0 * fh - r - 0.3);
-  for (int i = 0; i < bays; ++i) {
-    for (int j = 0; j < floors; ++j) {
-      const double s0 = i * bw, s1 = s0 + bw, z0 = j * fh, z1 = z0 + fh;
-      if (i == arch_bay && j < 2) {
-        if (j == 0) arch_surround(w.solid(style.wall), f, s0, s1, std::min(2.0 * fh, p.height_m), s0 + 0.5 * bw, r, hs, 0.0, 12);
-        continue;
-      }
-      const double roll = U(rng);
-      const TextureKind wall = U(rng) < p.white_wall_fraction ? TextureKind::kWhite : style.wall;
-      if (j == 0 && roll < 0.25) {
-        const double c = s0 + 0.5 * bw;
-        opening(w, wall, TextureKind::kConcrete, f, s0, s1, z0, z1, c - 0.6, c + 0.6, z0, z0 + 2.3, 0.3);
-      } else if (roll < 0.75) {
-        opening(w, wall, TextureKind::kWindow, f, s0, s1, z0, z1, s0 + 0.22 * bw, s1 - 0.22 * bw,
-                z0 + 0.3 * fh, z1 - 0.18 * fh, 0.25);
-      } else {
-        rect(w.solid(wall), f, s0, s1, z0, z1, 0.0);
-      }
-    }
-  }
+  BayStyle bays;
+  bays.wall = style.wall;
+  bays.height_m = p.height_m;
+  bays.white_wall_fraction = p.white_wall_fraction;
+  bays.arch = style.arch;
+  const Arch arch = facade_bays(w, f, bays, rng);
   const double e = style.extend, H = p.height_m, D = kWingDepth;
   MeshBuilder outer = w.solid(TextureKind::kConcrete);
   if (style.arch) {
-    const double sc = (arch_bay + 0.5) * bw;
-    arch_surround(outer, f, -e, f.length + e, H, sc, r, hs, D, 12);
-    arch_passage(w.solid(TextureKind::kStone), f, sc, r, hs, 12);
+    arch_surround(outer, f, -e, f.length + e, H, arch.centre_s, arch.half_width_m, arch.spring_m, D, 12);
+    arch_passage(w.solid(TextureKind::kStone), f, arch, D, 12);
   } else {
-    rect(outer, f, -e, f.length + e, 0.0, H, D);
+    facade_rect(outer, f, -e, f.length + e, 0.0, H, D);
   }
   outer.quad(f.at(-e, H, 0), f.at(f.length + e, H, 0), f.at(f.length + e, H, D), f.at(-e, H, D));
   if (e > 0.0) {
     outer.quad(f.at(-e, 0, 0), f.at(-e, 0, D), f.at(-e, H, D), f.at(-e, H, 0));
     outer.quad(f.at(f.length + e, 0, D), f.at(f.length + e, 0, 0), f.at(f.length + e, H, 0), f.at(f.length + e, H, D));
-    rect(w.solid(style.wall), f, -e, 0.0, 0.0, H, 0.0);  // the corners seen from the yard
-    rect(w.solid(style.wall), f, f.length, f.length + e, 0.0, H, 0.0);
+    facade_rect(w.solid(style.wall), f, -e, 0.0, 0.0, H, 0.0);  // the corners seen from the yard
+    facade_rect(w.solid(style.wall), f, f.length, f.length + e, 0.0, H, 0.0);
   }
   w.extend_bounds(f.at(-e, 0, D));
   w.extend_bounds(f.at(f.length + e, H, D));
@@ -130,7 +49,7 @@ void sidewalk(WorldAssembler& w, const Facade& f, double s0, double s1, double w
   if (kerb <= 0.0) return;
   MeshBuilder top = w.solid(TextureKind::kPaving, 2.0);
   top.quad(f.at(s0, kerb, -width), f.at(s1, kerb, -width), f.at(s1, kerb, 0), f.at(s0, kerb, 0));
-  rect(w.solid(TextureKind::kConcrete, 1.0), f, s0, s1, 0.0, kerb, -width);
+  facade_rect(w.solid(TextureKind::kConcrete, 1.0), f, s0, s1, 0.0, kerb, -width);
 }
 
 void arcade(WorldAssembler& w, const Facade& f, int pillars) {

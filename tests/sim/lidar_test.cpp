@@ -102,6 +102,10 @@ TEST(SimLidar, NoiselessPointsLieOnSurfacesAfterMotionCompensationFastTurns) {
   expect_points_on_surfaces("ci_fast_turns", 4.4);
 }
 
+TEST(SimLidar, NoiselessPointsLieOnSurfacesAfterMotionCompensationCampus) {
+  expect_points_on_surfaces("ci_campus", 20.0);
+}
+
 TEST(SimLidar, RingsAndTimesFollowTheRig) {
   const auto rig = testing::default_rig();
   const Simulation sim(testing::noiseless(load_scenario("ci_quad")), rig);
@@ -123,6 +127,32 @@ TEST(SimLidar, RingsAndTimesFollowTheRig) {
     EXPECT_LE(range, rig.lidar.max_range_m);
   }
   EXPECT_GT(scan.end_offset_ns(), period - period / 100);
+}
+
+// A ring's elevation error moves the beam, not the reported direction: points keep their
+// nominal elevation, yet lie off the surfaces by about range x error (a calibration error the
+// odometry cannot see scan by scan).
+TEST(SimLidar, ElevationErrorKeepsNominalAnglesAndMovesPointsOffSurfaces) {
+  const auto rig = testing::default_rig();
+  ScenarioParams s = testing::noiseless(load_scenario("ci_quad"));
+  s.noise.lidar_elevation_error_rad = 0.3 * M_PI / 180.0;
+  const Simulation sim(s, rig);
+  LidarSynthesizer lidar(sim.trajectory(), sim.caster(), rig.lidar, s.noise, 1);
+  const common::LidarScan scan = lidar.scan(common::from_seconds(5.0));
+  const auto elevations = rig.lidar.ring_elevations_rad();
+  const TriangleGrid grid(sim.world());
+  int off = 0, far = 0;
+  for (std::size_t i = 0; i < scan.points.size(); i += 5) {
+    const auto& pt = scan.points[i];
+    const Eigen::Vector3d p(pt.x, pt.y, pt.z);
+    ASSERT_NEAR(std::atan2(p.z(), std::hypot(p.x(), p.y())), elevations[pt.ring], 1e-5);
+    if (p.norm() < 10.0) continue;
+    const Eigen::Isometry3d T = sim.state_at(scan.stamp + pt.time_offset_ns).T_world_imu * rig.lidar.T_imu_lidar;
+    ++far;
+    off += grid.distance(T * p) > 5e-3;  // 10 m x 0.3 deg is 5 cm at grazing-free incidence
+  }
+  ASSERT_GT(far, 1000);
+  EXPECT_GT(off, far / 2);
 }
 
 TEST(SimLidar, SpuriousReturnsComeAtTheConfiguredRate) {
