@@ -7,6 +7,7 @@
 // z up) for the current pose, T_world_cam (camera x right, y down, z forward) for keyframes.
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,6 +27,7 @@ struct Rgba {
 // The trajectory colours of snapshots and exports.
 inline constexpr Rgba kTrajectoryColor{40, 220, 70, 255};  // the paper's Fig. 1 green
 inline constexpr Rgba kGroundTruthColor{200, 200, 210, 255};
+inline constexpr Rgba kLoopEdgeColor{255, 60, 200, 255};  // magenta: apart from map and paths
 
 struct Polyline {
   std::vector<Eigen::Vector3d> points;  // world, m
@@ -38,6 +40,8 @@ struct Scene {
   Polyline ground_truth;                // optional reference path (empty: not drawn)
   std::optional<Eigen::Isometry3d> current_pose;  // T_world_imu: a marker
   std::vector<Eigen::Isometry3d> keyframes;       // T_world_cam: small frusta
+  // Loop closures: segments between the two keyframes' positions (world, m).
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> loop_edges;
 };
 
 enum class ViewMode { kTop, kOrbit, kFollow };

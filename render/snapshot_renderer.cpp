@@ -158,6 +158,8 @@ std::vector<LineVertex> SnapshotRenderer::Impl::overlay_geometry(
   if (view.show_trajectory) {
     over.polyline(scene.ground_truth.points, params.trajectory_width_px, kGroundTruthColor);
     over.polyline(scene.trajectory.points, params.trajectory_width_px, kTrajectoryColor);
+    for (const auto& [from, to] : scene.loop_edges)
+      over.polyline({from, to}, std::max(1.0, 0.5 * params.trajectory_width_px), kLoopEdgeColor);
   }
   if (scene.current_pose) {
     const double len = params.marker_size_m > 0.0 ? params.marker_size_m : 0.03 * extent;

@@ -42,6 +42,7 @@ struct JobProgress {
   double real_time_factor = 0.0;      // sensor time / wall time
   std::int64_t scans_processed = 0;
   std::string health = "initializing";
+  std::int64_t loops = 0;  // accepted loop closures (lio.loop_closure)
   std::map<std::string, odometry::StageTiming> stage_timings;
   std::vector<odometry::CameraHealth> cameras;
   odometry::VioStatus vio;

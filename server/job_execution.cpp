@@ -78,6 +78,7 @@ void JobManager::on_publish(const EntryPtr& entry, SnapshotPtr snapshot, double 
   p.real_time_factor = wall > 0.0 ? sensor_s / wall : 0.0;
   p.scans_processed = snapshot->scans_processed;
   p.health = odometry::health_name(snapshot->health);
+  p.loops = static_cast<std::int64_t>(snapshot->loops.size());
   p.stage_timings = snapshot->stage_timings;
   p.cameras = snapshot->cameras;
   p.vio = snapshot->vio;

@@ -134,6 +134,7 @@ json progress_json(const JobProgress& p) {
           {"real_time_factor", p.real_time_factor},
           {"scans_processed", p.scans_processed},
           {"health", p.health},
+          {"loops", p.loops},
           {"snapshot_version", p.snapshot_version},
           {"stage_timings", timings_json(p.stage_timings)},
           {"cameras", cameras_json(p.cameras)},
@@ -330,6 +331,7 @@ JobProgress progress_from_json(const json& p) {
   out.real_time_factor = p.value("real_time_factor", 0.0);
   out.scans_processed = p.value("scans_processed", std::int64_t{0});
   out.health = p.value("health", std::string("initializing"));
+  out.loops = p.value("loops", std::int64_t{0});
   out.snapshot_version = p.value("snapshot_version", std::uint64_t{0});
   out.stage_timings = timings_from_json(p.value("stage_timings", json::object()));
   out.cameras = cameras_from_json(p.value("cameras", json::array()));

@@ -8,7 +8,9 @@ namespace emvlio::server {
 
 namespace {
 
-constexpr char kMagic[8] = {'E', 'M', 'V', 'S', 'N', 'A', 'P', '1'};
+// Version 2 appends the loop edges; version 1 files (written before) still read.
+constexpr char kMagic[8] = {'E', 'M', 'V', 'S', 'N', 'A', 'P', '2'};
+constexpr std::size_t kMagicVersionAt = 7;
 
 class Writer {
  public:
@@ -80,12 +82,18 @@ std::string encode_snapshot(const odometry::OdometrySnapshot& s) {
   s.map_points.for_each([&w](const common::Point& p) {
     for (float v : {p.x(), p.y(), p.z()}) w.put<float>(v);
   });
+  w.put<std::uint64_t>(s.loops.size());
+  for (const auto& l : s.loops)
+    for (const Eigen::Vector3d& p : {l.from, l.to})
+      for (int k = 0; k < 3; ++k) w.put<double>(p[k]);
   return w.out_;
 }
 
 odometry::OdometrySnapshot decode_snapshot(const std::string& bytes, const std::string& source) {
-  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, kMagicVersionAt) != 0 ||
+      (bytes[kMagicVersionAt] != '1' && bytes[kMagicVersionAt] != '2'))
     throw std::runtime_error(source + ": not an emvlio snapshot");
+  const bool has_loops = bytes[kMagicVersionAt] == '2';
   Reader r(bytes, source);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) r.get<char>();
   odometry::OdometrySnapshot s;
@@ -102,6 +110,12 @@ odometry::OdometrySnapshot decode_snapshot(const std::string& bytes, const std::
   for (std::size_t i = 0; i < points; ++i) {
     const float x = r.get<float>(), y = r.get<float>(), z = r.get<float>();
     s.map_points.push_back(common::Point(x, y, z));
+  }
+  if (has_loops) {
+    s.loops.resize(r.count(6 * 8));
+    for (auto& l : s.loops)
+      for (Eigen::Vector3d* p : {&l.from, &l.to})
+        for (int k = 0; k < 3; ++k) (*p)[k] = r.get<double>();
   }
   if (!r.at_end()) throw std::runtime_error(source + ": trailing bytes in snapshot");
   s.state.stamp = s.stamp;

@@ -38,6 +38,7 @@ render::Scene scene_from_snapshot(const odometry::OdometrySnapshot& snapshot) {
   snapshot.trajectory.for_each(
       [&scene](const common::StampedPose& p) { scene.trajectory.points.push_back(p.T_world_imu.translation()); });
   if (!snapshot.trajectory.empty()) scene.current_pose = snapshot.trajectory.back().T_world_imu;
+  for (const auto& l : snapshot.loops) scene.loop_edges.emplace_back(l.from, l.to);
   const Eigen::Isometry3d T_bc = T_imu_cam();
   snapshot.keyframes.for_each(
       [&](const common::StampedPose& k) { scene.keyframes.push_back(k.T_world_imu * T_bc); });

@@ -114,7 +114,8 @@ function renderDetail(job) {
   $('detail-title').textContent = job.id + (job.name ? ' · ' + job.name : '') + ' · ' + inputLabel(job);
   const p = job.progress;
   $('detail-state').textContent = job.state + ' · ' + Math.round(p.fraction * 100) + '% · ' + p.scans_processed +
-    ' scans · ' + p.sensor_time_s.toFixed(1) + ' s sensor time' + (job.error ? ' · ' + job.error : '');
+    ' scans · ' + p.sensor_time_s.toFixed(1) + ' s sensor time' +
+    (p.loops ? ' · ' + p.loops + (p.loops === 1 ? ' loop closed' : ' loops closed') : '') + (job.error ? ' · ' + job.error : '');
   renderTimings(p.stage_timings);
   renderCameraPanels(job);
   renderVio(p.vio);

@@ -103,6 +103,10 @@ class LioPipeline {
   const LoopClosure* loop_closure() const { return loop_closure_ ? &loop_closure_->drained() : nullptr; }
   // CPU time [ms] of the loop closure's thread so far.
   double loop_closure_cpu_ms() const { return loop_closure_ ? loop_closure_->cpu_ms() : 0.0; }
+  // The loops accepted so far, without waiting for the loop closure's thread.
+  std::vector<LoopEdge> loop_edges() const {
+    return loop_closure_ ? loop_closure_->accepted_loops() : std::vector<LoopEdge>{};
+  }
 
  private:
   void close_loops(const LioScanResult& r, const Eigen::Isometry3d& T_world_imu);

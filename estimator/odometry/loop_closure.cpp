@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "estimator/common/lie.hpp"
+#include "estimator/lidar/voxel_filter.hpp"
 #include "estimator/map/map_factory.hpp"
 #include "estimator/registration/scan_matcher.hpp"
 
@@ -161,6 +162,17 @@ std::optional<LoopRecord> LoopClosure::verify(std::size_t newest, const Candidat
   r.inlier_fraction = m.inlier_fraction;
   r.min_relative_eigenvalue = m.min_relative_eigenvalue;
   return r;
+}
+
+common::PointVector LoopClosure::corrected_map(float leaf_m) const {
+  common::PointVector all, out;
+  for (std::size_t k = 0; k < keyframes_.size(); ++k) {
+    const Eigen::Isometry3f T = corrected(k).cast<float>();
+    for (const auto& p : keyframes_[k].planar) all.push_back(T * p);
+    for (const auto& p : keyframes_[k].edges) all.push_back(T * p);
+  }
+  lidar::VoxelFilter().apply(all, leaf_m, out);
+  return out;
 }
 
 // The graph's loop edges are loops_, added in the same order, and its verdicts come sorted

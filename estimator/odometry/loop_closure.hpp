@@ -92,9 +92,15 @@ class LoopClosure {
   std::size_t keyframes() const { return keyframes_.size(); }
   // The corrected pose of keyframe k (its odometry pose before the first loop).
   Eigen::Isometry3d corrected(std::size_t k) const;
+  // Keyframe k's pose as the odometry gave it.
+  const Eigen::Isometry3d& odometry_pose(std::size_t k) const { return keyframes_.at(k).T_odometry; }
   // A pose of the odometry at `stamp`, corrected like the newest keyframe at or before it.
   Eigen::Isometry3d correct(common::Timestamp stamp, const Eigen::Isometry3d& T_world_imu_odometry) const;
   const std::vector<LoopRecord>& loops() const { return loops_; }
+  const backend::PoseGraph& graph() const { return graph_; }
+  // Every keyframe's features at its corrected pose, voxel-downsampled at leaf_m: the map
+  // the loops correct (world frame).
+  common::PointVector corrected_map(float leaf_m) const;
   int candidates_tried() const { return candidates_tried_; }
 
  private:

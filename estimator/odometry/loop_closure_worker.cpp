@@ -1,10 +1,20 @@
 #include "estimator/odometry/loop_closure_worker.hpp"
 
+#include <optional>
 #include <utility>
 
 #include "estimator/odometry/stage_stats.hpp"
 
 namespace emvlio::odometry {
+
+std::vector<LoopEdge> accepted_loop_edges(const LoopClosure& lc) {
+  std::vector<LoopEdge> out;
+  for (const LoopRecord& l : lc.loops())
+    if (l.accepted)
+      out.push_back({lc.odometry_pose(static_cast<std::size_t>(l.from)).translation(),
+                     lc.odometry_pose(static_cast<std::size_t>(l.to)).translation()});
+  return out;
+}
 
 LoopClosureWorker::LoopClosureWorker(std::unique_ptr<LoopClosure> loop_closure)
     : loop_closure_(std::move(loop_closure)), thread_([this] { run(); }) {}
@@ -39,6 +49,11 @@ double LoopClosureWorker::cpu_ms() const {
   return cpu_ms_;
 }
 
+std::vector<LoopEdge> LoopClosureWorker::accepted_loops() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return accepted_;
+}
+
 void LoopClosureWorker::run() {
   for (;;) {
     Item item;
@@ -52,13 +67,17 @@ void LoopClosureWorker::run() {
     }
     const ThreadCpuStopwatch cpu;
     std::exception_ptr error;
+    std::optional<std::vector<LoopEdge>> accepted;
     try {
-      loop_closure_->add_keyframe(item.stamp, item.T_world_imu, item.edges, item.planar);
+      // A new loop re-solves the graph, which may reject an older one: list them all again.
+      if (!loop_closure_->add_keyframe(item.stamp, item.T_world_imu, item.edges, item.planar).empty())
+        accepted = accepted_loop_edges(*loop_closure_);
     } catch (...) {
       error = std::current_exception();
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      if (accepted) accepted_ = std::move(*accepted);
       cpu_ms_ += cpu.ms();
       busy_ = false;
       if (error) error_ = error;

@@ -13,8 +13,12 @@
 #include <thread>
 
 #include "estimator/odometry/loop_closure.hpp"
+#include "estimator/odometry/odometry_snapshot.hpp"
 
 namespace emvlio::odometry {
+
+// The accepted loops of lc as snapshots draw them.
+std::vector<LoopEdge> accepted_loop_edges(const LoopClosure& lc);
 
 class LoopClosureWorker {
  public:
@@ -29,6 +33,8 @@ class LoopClosureWorker {
   const LoopClosure& drained() const;
   // CPU time [ms] of the worker thread so far.
   double cpu_ms() const;
+  // The loops accepted so far, without waiting (snapshots while the run goes on).
+  std::vector<LoopEdge> accepted_loops() const;
 
  private:
   struct Item {
@@ -46,6 +52,7 @@ class LoopClosureWorker {
   bool busy_ = false, stop_ = false;
   std::exception_ptr error_;
   double cpu_ms_ = 0.0;
+  std::vector<LoopEdge> accepted_;
   std::thread thread_;  // last: started once the rest exists
 };
 

@@ -384,6 +384,7 @@ std::shared_ptr<const OdometrySnapshot> Odometry::snapshot() const {
   s->stage_timings = record_.stage_stats().summaries();
   if (visual_) s->cameras = visual_->health();
   if (vio_) s->vio = vio_->status();
+  s->loops = lio_.loop_edges();
   return s;
 }
 

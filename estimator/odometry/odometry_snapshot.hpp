@@ -54,6 +54,13 @@ struct VioStatus {
   std::int64_t static_initializations = 0;  // of the initializations, from a resting IMU (no LiDAR)
 };
 
+// An accepted loop as snapshots draw it: the two keyframes' positions on the causal odometry
+// trajectory (world frame, m), older first.
+struct LoopEdge {
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  Eigen::Vector3d to = Eigen::Vector3d::Zero();
+};
+
 struct OdometrySnapshot {
   std::uint64_t version = 0;
   common::Timestamp stamp = 0;          // sensor time of the newest processed scan
@@ -67,6 +74,9 @@ struct OdometrySnapshot {
   std::map<std::string, StageTiming> stage_timings;
   std::vector<CameraHealth> cameras;
   VioStatus vio;
+  // lio.loop_closure: the accepted loops so far. While running, the loop closure's thread may
+  // be a keyframe or two behind; a run's final snapshot has them all.
+  std::vector<LoopEdge> loops;
 };
 
 }  // namespace emvlio::odometry

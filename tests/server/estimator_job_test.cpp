@@ -67,6 +67,47 @@ TEST(ServerEstimatorJob, CiScenarioFromPostToCompletedWithArtifacts) {
   EXPECT_TRUE(png[0] == png[1]) << "the final snapshot of the same job must be byte-identical";
 }
 
+std::int64_t loops_of(const std::string& info) {
+  const std::string key = "\"loops\":";
+  const auto at = info.find(key);
+  return at == std::string::npos ? -1 : std::stoll(info.substr(at + key.size()));
+}
+
+// Loop closure in a job (issue #17): ci_campus closes its loop; the job's progress counts the
+// accepted loops and the final snapshot draws them. Loop closure never changes the causal
+// trajectory, so the only difference from the same job without it is the loop edges: the two
+// images differ, while two jobs with it give the same bytes.
+TEST(ServerEstimatorJob, LoopClosureJobCountsItsLoopsAndItsSnapshotDrawsThem) {
+  const std::string dir = test_dir("estimator_job_loops");
+  auto app = start_estimator_server(dir);
+  httplib::Client cli(app->base_url());
+  cli.set_read_timeout(60, 0);
+  auto run = [&](bool loops) {
+    const std::string job = std::string(R"({"input": {"scenario": "ci_campus"}, "cameras": "none", "config": {"lio.loop_closure.enabled": )") +
+                            (loops ? "true" : "false") + "}}";
+    auto r = cli.Post("/api/jobs", job, "application/json");
+    EXPECT_EQ(r->status, 202) << r->body;
+    const std::string id = id_of(r->body);
+    EXPECT_TRUE(wait_for(cli, "/api/jobs/" + id, [](const std::string& b) {
+      return state_of(b) == "completed" || state_of(b) == "failed";
+    }, 600.0));
+    const auto info = cli.Get(("/api/jobs/" + id).c_str());
+    EXPECT_EQ(state_of(info->body), "completed") << info->body;
+    const auto image = cli.Get(("/api/jobs/" + id + "/snapshot.png?view=top&width=640&height=480").c_str());
+    EXPECT_EQ(image->status, 200);
+    return std::make_pair(loops_of(info->body), image->body);
+  };
+  const auto [loops_a, png_a] = run(true);
+  const auto [loops_b, png_b] = run(true);
+  const auto [loops_off, png_off] = run(false);
+  EXPECT_GE(loops_a, 3) << "ci_campus closes its loop";
+  EXPECT_EQ(loops_a, loops_b);
+  EXPECT_EQ(loops_off, 0);
+  EXPECT_TRUE(png_a == png_b) << "the same job must give the same snapshot bytes";
+  EXPECT_FALSE(png_a == png_off) << "the loop edges must show in the snapshot";
+  app->stop();
+}
+
 // scenario_config: the scenario's keys as --scenario-set gives them (a sweep's seeds and
 // durations); checked against the scenario file at submission.
 TEST(ServerEstimatorJob, ScenarioConfigOverridesTheScenarioKeys) {

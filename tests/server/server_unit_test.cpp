@@ -79,13 +79,33 @@ TEST(ServerUnit, SnapshotFileRoundTripsExactly) {
   s.trajectory = common::PoseChunks(common::Trajectory{p, p});
   s.keyframes = common::PoseChunks(common::Trajectory{p});
   s.map_points = common::PointChunks(common::PointVector{{1.f, 2.f, 3.f}, {-4.f, 5.5f, 0.25f}});
+  s.loops = {{Eigen::Vector3d(0.1, 0.2, 0.3), Eigen::Vector3d(-7.5, 8.25, 1e-9)}};
   const std::string bytes = encode_snapshot(s);
   const auto d = decode_snapshot(bytes, "x");
   EXPECT_EQ(encode_snapshot(d), bytes);
   EXPECT_EQ(d.trajectory.to_vector()[1].T_world_imu.matrix(), p.T_world_imu.matrix());
   EXPECT_EQ(d.health, odometry::Health::kDegraded);
+  ASSERT_EQ(d.loops.size(), 1u);
+  EXPECT_EQ(d.loops[0].to, s.loops[0].to);
   EXPECT_THROW(decode_snapshot(bytes.substr(0, bytes.size() - 1), "x"), std::runtime_error);
   EXPECT_THROW(decode_snapshot("garbage", "x"), std::runtime_error);
+}
+
+// Files written before loop edges existed (version 1: no loop block) still read, loop-free.
+TEST(ServerUnit, SnapshotFileReadsVersionOneWithoutLoops) {
+  odometry::OdometrySnapshot s;
+  s.stamp = 42;
+  s.map_points = common::PointChunks(common::PointVector{{1.f, 2.f, 3.f}});
+  std::string v1 = encode_snapshot(s);
+  ASSERT_EQ(v1.substr(0, 8), "EMVSNAP2");
+  v1[7] = '1';
+  v1.resize(v1.size() - sizeof(std::uint64_t));  // the empty loop block
+  const auto d = decode_snapshot(v1, "old");
+  EXPECT_EQ(d.stamp, 42);
+  EXPECT_TRUE(d.loops.empty());
+  EXPECT_EQ(d.map_points.size(), 1u);
+  v1[7] = '3';
+  EXPECT_THROW(decode_snapshot(v1, "future"), std::runtime_error);
 }
 
 TEST(ServerUnit, StoreRoundTripAndRestartInterruptsUnfinishedJobs) {
