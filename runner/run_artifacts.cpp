@@ -177,6 +177,8 @@ nlohmann::json loops_json(const RunResult& r) {
 void write_loop_closure(const std::string& dir, const RunResult& r, const common::Trajectory& ground_truth) {
   io::write_tum(dir + "/trajectory_optimized.tum", r.optimized_trajectory);
   io::write_file_atomically(dir + "/loops.json", loops_json(r).dump(2) + "\n");
+  io::write_g2o(dir + "/pose_graph.g2o", r.pose_graph);
+  write_map_pcd(dir + "/map_optimized.pcd", r.optimized_map_points);
   if (ground_truth.empty() || r.optimized_trajectory.size() < 3) return;
   try {
     io::write_file_atomically(dir + "/evaluation_optimized.json",

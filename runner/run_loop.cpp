@@ -77,11 +77,25 @@ odometry::StageTiming PerScanStats::summary(const std::string& name) const {
 }
 
 namespace {
+// The loop closure's graph as it went in (odometry poses, all loops): `emvlio pose-graph`
+// solves it again, with other settings if asked.
+io::G2oGraph pose_graph_g2o(const odometry::LoopClosure& lc) {
+  io::G2oGraph g;
+  for (std::size_t k = 0; k < lc.keyframes(); ++k)
+    g.vertices.push_back({static_cast<std::int64_t>(k), io::G2oPose::of(lc.odometry_pose(k))});
+  for (const backend::PoseGraphEdge& e : lc.graph().edges())
+    g.edges.push_back({e.from, e.to, io::G2oPose::of(e.T_from_to), io::tangent_information_to_g2o(e.information)});
+  g.fixed.push_back(0);
+  return g;
+}
+
 // Every pose of the run through the graph's correction of the newest keyframe before it.
-void take_loop_closure(const odometry::LoopClosure& lc, RunResult& out) {
+void take_loop_closure(const odometry::LoopClosure& lc, double map_leaf_m, RunResult& out) {
   out.loop_closure = true;
   for (const auto& p : out.trajectory) out.optimized_trajectory.push_back({p.stamp, lc.correct(p.stamp, p.T_world_imu)});
   out.loops = lc.loops();
+  out.pose_graph = pose_graph_g2o(lc);
+  out.optimized_map_points = lc.corrected_map(static_cast<float>(map_leaf_m));
 }
 }  // namespace
 
@@ -145,7 +159,7 @@ RunResult run_estimator(io::SequenceSource& source, const odometry::EstimatorPar
   out.cpu_real_time_factor = out.estimator_cpu_s > 0 ? out.data_duration_s / out.estimator_cpu_s : 0;
   out.map_points = odo.map_points();
   out.final_snapshot = odo.snapshot();
-  if (loop_closure) take_loop_closure(*loop_closure, out);
+  if (loop_closure) take_loop_closure(*loop_closure, params.map.voxel_size_m, out);
   return out;
 }
 

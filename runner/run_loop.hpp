@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "estimator/common/nav_state.hpp"
+#include "estimator/io/g2o_io.hpp"
 #include "estimator/io/sequence_source.hpp"
 #include "estimator/odometry/estimator_params.hpp"
 #include "estimator/odometry/odometry.hpp"
@@ -93,6 +94,8 @@ struct RunResult {
   bool loop_closure = false;
   common::Trajectory optimized_trajectory;
   std::vector<odometry::LoopRecord> loops;
+  io::G2oGraph pose_graph;                  // keyframes at their odometry poses, every edge
+  common::PointVector optimized_map_points;  // keyframe features at corrected poses
   PerScanStats per_scan;
   std::map<std::string, odometry::StageTiming> stages;
   odometry::OdometryCounters counters;

@@ -74,9 +74,11 @@ add_test(NAME cli.pose_graph_rejects_a_false_loop
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pose_graph_check.sh $<TARGET_FILE:emvlio> ${PROJECT_BINARY_DIR}/test_output/pose_graph)
 set_tests_properties(cli.pose_graph_rejects_a_false_loop PROPERTIES LABELS unit TIMEOUT 120)
 
-# Loop closure in a run (issue #17): ci_quad's walk past its start (85 s) with
+# Loop closure in a run (issue #17): ci_campus's loop round a block with
 # lio.loop_closure.enabled; every accepted loop within 0.3 m / 2 deg of the ground truth,
-# trajectory_optimized.tum, loops.json and evaluation_optimized.json written.
+# trajectory_optimized.tum, loops.json, pose_graph.g2o, map_optimized.pcd and
+# evaluation_optimized.json written, and the written graph solved again by emvlio pose-graph.
+set(_lc ${PROJECT_BINARY_DIR}/test_output/loop_closure)
 add_test(NAME cli.run_with_loop_closure
-  COMMAND sh -c "rm -rf '${PROJECT_BINARY_DIR}/test_output/loop_closure' && $<TARGET_FILE:emvlio> run --scenario ci_quad --scenario-set duration_s=85 --cameras none --set lio.loop_closure.enabled=true --out '${PROJECT_BINARY_DIR}/test_output/loop_closure' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/loop_closure_check.py' '${PROJECT_BINARY_DIR}/test_output/loop_closure'")
+  COMMAND sh -c "rm -rf '${_lc}' && $<TARGET_FILE:emvlio> run --scenario ci_campus --cameras none --set lio.loop_closure.enabled=true --out '${_lc}' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/loop_closure_check.py' '${_lc}' && $<TARGET_FILE:emvlio> pose-graph '${_lc}/pose_graph.g2o' --out '${_lc}/resolved.g2o' --json '${_lc}/resolved.json' && grep -q VERTEX_SE3 '${_lc}/resolved.g2o'")
 set_tests_properties(cli.run_with_loop_closure PROPERTIES LABELS integration TIMEOUT 600)
