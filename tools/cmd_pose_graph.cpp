@@ -85,6 +85,7 @@ io::G2oGraph optimized(const io::G2oGraph& g, const Built& b, const backend::Pos
 int run_pose_graph(const Args& args) {
   std::string out, json;
   backend::PoseGraphParams params;
+  double gravity_sigma_deg = 0.0;
   ArgParser p("pose-graph INPUT.g2o",
               "Optimizes a 3D pose graph in g2o's format (VERTEX_SE3:QUAT, EDGE_SE3:QUAT, FIX)\n"
               "with the loop closure's solver: the first vertex (or FIX) is held; edges between\n"
@@ -93,7 +94,9 @@ int run_pose_graph(const Args& args) {
   p.option("--out", out, "the optimized graph (g2o): vertices moved, rejected loops left out", "FILE")
       .option("--json", json, "also write a report: loops accepted / rejected with their chi2, cost, time", "FILE")
       .option("--reject-chi2", params.loop_rejection_chi2, "reject a loop above this whitened squared residual (22.46)")
-      .option("--max-iterations", params.max_iterations, "Levenberg-Marquardt iterations per solve (100)");
+      .option("--max-iterations", params.max_iterations, "Levenberg-Marquardt iterations per solve (100)")
+      .option("--gravity-sigma-deg", gravity_sigma_deg,
+              "hold every vertex's roll and pitch to its input pose's within this sigma (0: off)");
   if (args.empty() || args[0].rfind("--", 0) == 0) {
     if (!p.parse(args)) return 0;
     throw UsageError("the INPUT.g2o file is required");
@@ -104,7 +107,11 @@ int run_pose_graph(const Args& args) {
   if (params.max_iterations < 1) throw UsageError("--max-iterations must be >= 1");
   const io::G2oGraph g = io::read_g2o(args[0]);
   if (g.vertices.empty()) throw std::runtime_error(args[0] + ": no VERTEX_SE3:QUAT");
+  if (!(gravity_sigma_deg >= 0.0)) throw UsageError("--gravity-sigma-deg must be >= 0");
   Built b = build(g, params);
+  if (gravity_sigma_deg > 0.0)
+    for (std::size_t i = 0; i < g.vertices.size(); ++i)
+      b.graph.add_gravity_prior(b.node_of_vertex[i], b.graph.pose(b.node_of_vertex[i]), gravity_sigma_deg * M_PI / 180.0);
   const backend::PoseGraphResult r = b.graph.optimize();
   const nlohmann::json report = report_json(g, b, r);
   io::write_g2o(out, optimized(g, b, r));

@@ -46,7 +46,8 @@ struct SolveOutcome {
 
 // One solve from `blocks` (updated in place) over the odometry edges and the active loops.
 SolveOutcome solve(const std::vector<PoseGraphEdge>& edges, const std::vector<bool>& active,
-                   const PoseGraphParams& params, std::vector<Block>& blocks) {
+                   const std::vector<PoseGraphGravityPrior>& priors, const PoseGraphParams& params,
+                   std::vector<Block>& blocks) {
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
@@ -62,6 +63,10 @@ SolveOutcome solve(const std::vector<PoseGraphEdge>& edges, const std::vector<bo
     problem.AddResidualBlock(cost, loss, blocks[static_cast<std::size_t>(e.from)].data(),
                              blocks[static_cast<std::size_t>(e.to)].data());
   }
+  for (const PoseGraphGravityPrior& g : priors)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GravityPriorFactor, 3, 7>(
+                                 new GravityPriorFactor{g.up_in_node, 1.0 / g.sigma_rad}),
+                             nullptr, blocks[static_cast<std::size_t>(g.node)].data());
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
                                    ? ceres::SPARSE_NORMAL_CHOLESKY
@@ -110,6 +115,15 @@ int PoseGraph::add_loop(int from, int to, const Eigen::Isometry3d& T_from_to, co
   return add_edge({from, to, T_from_to, information, true});
 }
 
+void PoseGraph::add_gravity_prior(int node, const Eigen::Isometry3d& T_world_node_odometry, double sigma_rad) {
+  const std::string what = "PoseGraph: gravity prior on node " + std::to_string(node);
+  if (node < 0 || node >= static_cast<int>(poses_.size())) throw std::invalid_argument(what + ": unknown node");
+  if (!finite(T_world_node_odometry)) throw std::invalid_argument(what + ": pose is not finite");
+  if (!(sigma_rad > 0.0) || !std::isfinite(sigma_rad)) throw std::invalid_argument(what + ": sigma must be positive");
+  const Eigen::Vector3d up = T_world_node_odometry.linear().transpose() * Eigen::Vector3d::UnitZ();
+  gravity_priors_.push_back({node, up.normalized(), sigma_rad});
+}
+
 // Solves; while the worst remaining loop is beyond loop_rejection_chi2, rejects it and solves
 // again from the initial poses (a rejected loop's pull must not stay in the answer).
 PoseGraphResult PoseGraph::optimize() {
@@ -125,7 +139,7 @@ PoseGraphResult PoseGraph::optimize() {
   std::vector<Block> blocks;
   for (;;) {
     blocks = initial;
-    const SolveOutcome out = solve(edges_, active, params_, blocks);
+    const SolveOutcome out = solve(edges_, active, gravity_priors_, params_, blocks);
     ++result.solves;
     result.iterations += static_cast<int>(out.summary.iterations.size());
     result.converged = out.summary.termination_type == ceres::CONVERGENCE;

@@ -44,6 +44,12 @@ struct PoseGraphEdge {
   bool loop = false;
 };
 
+struct PoseGraphGravityPrior {
+  int node = 0;
+  Eigen::Vector3d up_in_node = Eigen::Vector3d::UnitZ();  // the world's up in the node frame
+  double sigma_rad = 1.0;
+};
+
 struct LoopVerdict {
   int edge = 0;          // index into PoseGraph::edges()
   bool accepted = true;  // false: rejected as inconsistent with the graph
@@ -72,6 +78,10 @@ class PoseGraph {
   int add_loop(int from, int to, const Eigen::Isometry3d& T_from_to, const common::Matrix6d& information);
 
   // Optimizes every node but node 0 and writes the result into the poses.
+  // Holds node's roll and pitch to T_world_node_odometry's within sigma_rad (yaw and position
+  // free): GravityPriorFactor.
+  void add_gravity_prior(int node, const Eigen::Isometry3d& T_world_node_odometry, double sigma_rad);
+
   PoseGraphResult optimize();
 
   std::size_t size() const { return poses_.size(); }
@@ -86,6 +96,7 @@ class PoseGraph {
   PoseGraphParams params_;
   std::vector<Eigen::Isometry3d> poses_;
   std::vector<PoseGraphEdge> edges_;
+  std::vector<PoseGraphGravityPrior> gravity_priors_;
 };
 
 }  // namespace emvlio::backend

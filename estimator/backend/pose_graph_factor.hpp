@@ -32,4 +32,23 @@ struct RelativePoseFactor {
   }
 };
 
+// A node's roll and pitch held to the odometry's: r = (R^T e_z - up_meas) / sigma, the world's
+// up in the node frame against the odometry's (gravity makes roll and pitch observable to a
+// LIO or VIO, so a loop must not buy its translation with a tilt: the reason VINS-Mono's pose
+// graph has four degrees of freedom). Yaw and position leave it unchanged; for a small tilt
+// theta its norm is theta / sigma.
+struct GravityPriorFactor {
+  Eigen::Vector3d up_meas;  // unit
+  double inverse_sigma = 1.0;
+
+  template <class T>
+  bool operator()(const T* pose, T* residual) const {
+    Eigen::Map<const Eigen::Quaternion<T>> q(pose + 3);
+    const Eigen::Matrix<T, 3, 1> up = q.conjugate() * Eigen::Matrix<T, 3, 1>(T(0), T(0), T(1));
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> out(residual);
+    out = (up - up_meas.cast<T>()) * T(inverse_sigma);
+    return true;
+  }
+};
+
 }  // namespace emvlio::backend

@@ -77,6 +77,7 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
   }
   const double path = n == 0 ? 0.0
                              : keyframes_.back().path_m + (T_world_imu.translation() - keyframes_.back().T_odometry.translation()).norm();
+  if (params_.gravity_sigma_rad > 0.0) graph_.add_gravity_prior(static_cast<int>(n), T_world_imu, params_.gravity_sigma_rad);
   keyframes_.push_back({stamp, T_world_imu, edges, planar, path});
   if (!params_.enabled) return {};
   const registration::ScanContext sc = registration::make_scan_context(levelled(T_world_imu, edges, planar), params_.scan_context);

@@ -11,6 +11,7 @@
 // In a run it works on a thread of its own (loop_closure_worker.hpp). Not yet: the ikd-Tree
 // re-anchored after a correction (the LIO keeps its causal map; the run layer writes the
 // corrected trajectory and the loops).
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -46,6 +47,11 @@ struct LoopClosureParams {
   double odometry_sigma_rad = 0.002;
   double loop_sigma_m = 0.02;
   double loop_sigma_rad = 0.002;
+  // Each keyframe's roll and pitch held to the odometry's within this sigma (0: off): gravity
+  // makes them observable to the LIO, so a loop's correction must not be bought with a tilt.
+  // Without it, campus_loop's loops (all on the south street) tilted the rest of the walk by
+  // 0.35 deg and raised the north street 1.1 m (docs/BENCHMARKS.md "Loop closure").
+  double gravity_sigma_rad = 0.1 * M_PI / 180.0;
   backend::PoseGraphParams graph;
 
   template <class V>
@@ -62,6 +68,7 @@ struct LoopClosureParams {
     v.field("odometry_sigma_rad", odometry_sigma_rad, common::Limits<double>{1e-8, 10.0});
     v.field("loop_sigma_m", loop_sigma_m, common::Limits<double>{1e-6, 100.0});
     v.field("loop_sigma_rad", loop_sigma_rad, common::Limits<double>{1e-8, 10.0});
+    v.degrees("gravity_sigma_deg", gravity_sigma_rad, common::Limits<double>{0.0, 90.0});
     v.section("graph", graph);
   }
 };

@@ -111,6 +111,83 @@ TEST(RelativePoseFactor, IsZeroAtTheMeasurementAndMatchesNumericJacobians) {
   }
 }
 
+// The gravity prior: zero at the odometry's roll and pitch whatever the yaw and position,
+// |r| = 2 sin(theta / 2) / sigma for a tilt theta, autodiff Jacobian = numeric.
+TEST(GravityPriorFactor, SeesTiltOnlyAndMatchesNumericJacobians) {
+  const Eigen::Isometry3d T = pose(1.0, -2.0, 0.5, 0.3, -0.2, 1.1);
+  const double sigma = 0.01;
+  const GravityPriorFactor f{T.linear().transpose() * Eigen::Vector3d::UnitZ(), 1.0 / sigma};
+  Eigen::Vector3d r;
+  const PoseBlock moved = to_pose_block(pose(7.0, 3.0, -2.0, 0, 0, 0.8) * T);  // world yaw and shift
+  f(moved.data(), r.data());
+  EXPECT_LT(r.norm(), 1e-12);
+  const double theta = 0.003;
+  const PoseBlock tilted = to_pose_block(pose(0, 0, 0, theta, 0, 0) * T);  // about the world's x
+  f(tilted.data(), r.data());
+  EXPECT_NEAR(r.norm(), 2 * std::sin(theta / 2) / sigma, 1e-9);
+
+  PoseBlock x = to_pose_block(pose(0.2, 0.1, 0.0, 0.35, -0.15, 1.0));
+  ceres::AutoDiffCostFunction<GravityPriorFactor, 3, 7> cost(new GravityPriorFactor(f));
+  const double* params[1] = {x.data()};
+  Eigen::Matrix<double, 3, 7, Eigen::RowMajor> J;
+  double* jacs[1] = {J.data()};
+  ASSERT_TRUE(cost.Evaluate(params, r.data(), jacs));
+  PoseManifold manifold;
+  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
+  manifold.PlusJacobian(x.data(), P.data());
+  const Eigen::Matrix<double, 3, 6> analytic = J * P;
+  for (int k = 0; k < 6; ++k) {
+    const double eps = 1e-6;
+    double delta[6] = {0, 0, 0, 0, 0, 0};
+    PoseBlock plus, minus;
+    delta[k] = eps;
+    manifold.Plus(x.data(), delta, plus.data());
+    delta[k] = -eps;
+    manifold.Plus(x.data(), delta, minus.data());
+    Eigen::Vector3d rp, rm;
+    f(plus.data(), rp.data());
+    f(minus.data(), rm.data());
+    const Eigen::Vector3d numeric = (rp - rm) / (2 * eps);
+    EXPECT_LT((numeric - analytic.col(k)).norm(), 1e-5 * std::max(1.0, numeric.norm())) << k;
+  }
+}
+
+// A LIO's drift that is a climb, not a tilt: every edge rises 1 cm with its rotation right.
+// The loop alone may buy the closure with a tilt; with the roll and pitch held (gravity
+// priors) the answer keeps every node's tilt and is closer to the truth.
+TEST(PoseGraph, GravityPriorsKeepTiltsWhileTheLoopTakesOutAClimb) {
+  const auto truth = square(12);
+  std::vector<Eigen::Isometry3d> odo;
+  std::vector<Matrix6d> info;
+  for (std::size_t i = 0; i + 1 < truth.size(); ++i) {
+    odo.push_back(pose(0, 0, 0.01, 0, 0, 0) * (truth[i].inverse() * truth[i + 1]));
+    info.push_back(information(0.02, 0.002));
+  }
+  const int last = static_cast<int>(truth.size()) - 1;
+  auto solve = [&](bool priors) {
+    PoseGraph g = chain(odo, info);
+    if (priors)
+      for (int i = 0; i <= last; ++i) g.add_gravity_prior(i, g.pose(i), 0.1 * M_PI / 180.0);
+    g.add_loop(0, last, truth.front().inverse() * truth.back(), information(0.02, 0.002));
+    EXPECT_TRUE(g.optimize().loops.at(0).accepted);
+    double tilt = 0.0, error = 0.0;
+    for (int i = 0; i <= last; ++i) {
+      const Eigen::Vector3d up = g.pose(i).linear().transpose() * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d up_true = truth[static_cast<std::size_t>(i)].linear().transpose() * Eigen::Vector3d::UnitZ();
+      tilt = std::max(tilt, std::acos(std::min(1.0, up.dot(up_true))));
+      error += (g.pose(i).translation() - truth[static_cast<std::size_t>(i)].translation()).norm() / (last + 1);
+    }
+    std::printf("%s: max tilt error %.4f deg, mean position error %.4f m\n", priors ? "priors" : "no priors",
+                tilt * 180 / M_PI, error);
+    return std::make_pair(tilt, error);
+  };
+  const auto [tilt_free, error_free] = solve(false);
+  const auto [tilt_held, error_held] = solve(true);
+  EXPECT_LT(tilt_held, 0.5 * tilt_free);
+  EXPECT_LT(tilt_held, 0.05 * M_PI / 180.0);
+  EXPECT_LT(error_held, error_free);
+}
+
 // One odometry edge is wrong by a known amount and says so (its information is weak); the
 // loop closure must move the whole error onto it: every pose back on the truth.
 TEST(PoseGraph, KnownDriftOnOneWeakEdgeIsCorrectedExactly) {
