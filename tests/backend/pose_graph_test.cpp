@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "estimator/backend/pose_graph.hpp"
 #include "estimator/backend/pose_graph_factor.hpp"
@@ -67,6 +68,31 @@ PoseGraph chain(const std::vector<Eigen::Isometry3d>& odometry, const std::vecto
   return g;
 }
 
+// The Jacobian (rows x 7, row-major, as Ceres gives it) on the pose manifold against central
+// differences of residual(pose, r) along the manifold's six directions at x.
+template <int Rows, class Residual>
+void expect_numeric_jacobian(const Residual& residual, const PoseBlock& x,
+                             const Eigen::Matrix<double, Rows, 7, Eigen::RowMajor>& J, const std::string& what) {
+  PoseManifold manifold;
+  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
+  manifold.PlusJacobian(x.data(), P.data());
+  const Eigen::Matrix<double, Rows, 6> analytic = J * P;
+  for (int k = 0; k < 6; ++k) {
+    const double eps = 1e-6;
+    double delta[6] = {0, 0, 0, 0, 0, 0};
+    PoseBlock plus, minus;
+    delta[k] = eps;
+    manifold.Plus(x.data(), delta, plus.data());
+    delta[k] = -eps;
+    manifold.Plus(x.data(), delta, minus.data());
+    Eigen::Matrix<double, Rows, 1> rp, rm;
+    residual(plus.data(), rp.data());
+    residual(minus.data(), rm.data());
+    const Eigen::Matrix<double, Rows, 1> numeric = (rp - rm) / (2 * eps);
+    EXPECT_LT((numeric - analytic.col(k)).norm(), 1e-5 * std::max(1.0, numeric.norm())) << what << " " << k;
+  }
+}
+
 TEST(RelativePoseFactor, IsZeroAtTheMeasurementAndMatchesNumericJacobians) {
   const Eigen::Isometry3d Ta = pose(1.0, -2.0, 0.5, 0.3, -0.2, 1.1), Tb = pose(-0.5, 3.0, 1.5, -0.4, 0.25, -2.3);
   const Eigen::Isometry3d meas = Ta.inverse() * Tb * pose(0.05, -0.03, 0.02, 0.02, -0.01, 0.03);
@@ -88,27 +114,8 @@ TEST(RelativePoseFactor, IsZeroAtTheMeasurementAndMatchesNumericJacobians) {
   double* jacs[2] = {Ja.data(), Jb.data()};
   Vector6d r;
   ASSERT_TRUE(cost.Evaluate(params, r.data(), jacs));
-  PoseManifold manifold;
-  for (int which = 0; which < 2; ++which) {
-    PoseBlock& x = which == 0 ? a : b;
-    Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
-    manifold.PlusJacobian(x.data(), P.data());
-    const Eigen::Matrix<double, 6, 6> analytic = (which == 0 ? Ja : Jb) * P;
-    for (int k = 0; k < 6; ++k) {
-      const double eps = 1e-6;
-      double delta[6] = {0, 0, 0, 0, 0, 0};
-      PoseBlock plus, minus;
-      delta[k] = eps;
-      manifold.Plus(x.data(), delta, plus.data());
-      delta[k] = -eps;
-      manifold.Plus(x.data(), delta, minus.data());
-      Vector6d rp, rm;
-      if (which == 0) f(plus.data(), b.data(), rp.data()), f(minus.data(), b.data(), rm.data());
-      else f(a.data(), plus.data(), rp.data()), f(a.data(), minus.data(), rm.data());
-      const Vector6d numeric = (rp - rm) / (2 * eps);
-      EXPECT_LT((numeric - analytic.col(k)).norm(), 1e-5 * std::max(1.0, numeric.norm())) << which << " " << k;
-    }
-  }
+  expect_numeric_jacobian<6>([&](const double* x, double* out) { f(x, b.data(), out); }, a, Ja, "pose a");
+  expect_numeric_jacobian<6>([&](const double* x, double* out) { f(a.data(), x, out); }, b, Jb, "pose b");
 }
 
 // The gravity prior: zero at the odometry's roll and pitch whatever the yaw and position,
@@ -132,24 +139,7 @@ TEST(GravityPriorFactor, SeesTiltOnlyAndMatchesNumericJacobians) {
   Eigen::Matrix<double, 3, 7, Eigen::RowMajor> J;
   double* jacs[1] = {J.data()};
   ASSERT_TRUE(cost.Evaluate(params, r.data(), jacs));
-  PoseManifold manifold;
-  Eigen::Matrix<double, 7, 6, Eigen::RowMajor> P;
-  manifold.PlusJacobian(x.data(), P.data());
-  const Eigen::Matrix<double, 3, 6> analytic = J * P;
-  for (int k = 0; k < 6; ++k) {
-    const double eps = 1e-6;
-    double delta[6] = {0, 0, 0, 0, 0, 0};
-    PoseBlock plus, minus;
-    delta[k] = eps;
-    manifold.Plus(x.data(), delta, plus.data());
-    delta[k] = -eps;
-    manifold.Plus(x.data(), delta, minus.data());
-    Eigen::Vector3d rp, rm;
-    f(plus.data(), rp.data());
-    f(minus.data(), rm.data());
-    const Eigen::Vector3d numeric = (rp - rm) / (2 * eps);
-    EXPECT_LT((numeric - analytic.col(k)).norm(), 1e-5 * std::max(1.0, numeric.norm())) << k;
-  }
+  expect_numeric_jacobian<3>(f, x, J, "gravity");
 }
 
 // A LIO's drift that is a climb, not a tilt: every edge rises 1 cm with its rotation right.
