@@ -1,5 +1,6 @@
 // emvlio: the command-line entry. Dispatches to a subcommand and is the boundary where
 // errors become messages and exit codes (0 ok, 1 failure, 2 usage).
+#include <algorithm>
 #include <exception>
 #include <iostream>
 
@@ -12,9 +13,11 @@ namespace {
 void print_help() {
   std::cout << "usage: emvlio <command> [options]\n\n"
                "EMV-LIO: multiple-vision-aided LiDAR-inertial odometry.\n\ncommands:\n";
+  std::size_t width = 0;  // the longest name and two spaces, so that no name runs into its summary
+  for (const auto& c : emvlio::tools::subcommands()) width = std::max(width, std::string(c.name).size() + 2);
   for (const auto& c : emvlio::tools::subcommands()) {
     std::string name = c.name;
-    name.resize(10, ' ');
+    name.resize(width, ' ');
     std::cout << "  " << name << c.summary << "\n";
   }
   std::cout << "\n'emvlio <command> --help' shows the options of a command.\n";
