@@ -82,3 +82,21 @@ set(_lc ${PROJECT_BINARY_DIR}/test_output/loop_closure)
 add_test(NAME cli.run_with_loop_closure
   COMMAND sh -c "rm -rf '${_lc}' && $<TARGET_FILE:emvlio> run --scenario ci_campus --cameras none --set lio.loop_closure.enabled=true --out '${_lc}' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/loop_closure_check.py' '${_lc}' && $<TARGET_FILE:emvlio> pose-graph '${_lc}/pose_graph.g2o' --out '${_lc}/resolved.g2o' --json '${_lc}/resolved.json' && grep -q VERTEX_SE3 '${_lc}/resolved.g2o'")
 set_tests_properties(cli.run_with_loop_closure PROPERTIES LABELS integration TIMEOUT 600)
+
+# campus_loop (1 km, issue #17's loop-closure scenario), LIO only with loop closure, on the
+# default rig and the VLP-16 layout: zero false loops (every accepted loop within 0.3 m / 2 deg
+# of the simulator's relative pose) on both. Default rig: the issue's end error <= 0.2 m, and
+# ATE <= 0.7 x the LIO's as a regression guard (measured 0.60; the issue asks 0.5, not met:
+# estimator/odometry/README.md "Loop closure"). VLP-16: the graph must not make ATE worse.
+foreach(_rig sim_default sim_vlp16)
+  set(_out ${PROJECT_BINARY_DIR}/test_output/campus_loop_${_rig})
+  if(_rig STREQUAL sim_default)
+    set(_bounds --max-ate-ratio 0.7 --max-end-error 0.2)
+  else()
+    set(_bounds --max-ate-ratio 1.0)
+  endif()
+  string(REPLACE ";" " " _bounds "${_bounds}")
+  add_test(NAME cli.campus_loop_closure_${_rig}
+    COMMAND sh -c "rm -rf '${_out}' && $<TARGET_FILE:emvlio> run --scenario campus_loop --rig ${_rig} --cameras none --set lio.loop_closure.enabled=true --out '${_out}' > /dev/null && python3 '${CMAKE_CURRENT_SOURCE_DIR}/loop_closure_check.py' '${_out}' ${_bounds}")
+  set_tests_properties(cli.campus_loop_closure_${_rig} PROPERTIES LABELS "integration;slow" TIMEOUT 1500)
+endforeach()
