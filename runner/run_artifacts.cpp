@@ -136,7 +136,11 @@ std::string stats_to_json(const RunResult& r) {
   j["map_points"] = r.map_points.size();
   if (r.loop_closure) {
     const auto accepted = std::count_if(r.loops.begin(), r.loops.end(), [](const auto& l) { return l.accepted; });
-    j["loop_closure"] = {{"loops", r.loops.size()}, {"accepted", accepted}};
+    std::vector<double> ms = r.loop_solve_ms;
+    std::sort(ms.begin(), ms.end());
+    j["loop_closure"] = {{"loops", r.loops.size()}, {"accepted", accepted}, {"solves", ms.size()},
+                         {"solve_ms_median", ms.empty() ? 0.0 : ms[ms.size() / 2]},
+                         {"solve_ms_max", ms.empty() ? 0.0 : ms.back()}};
   }
   // Error handler "replace": an event that quotes foreign bytes never makes invalid JSON.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
@@ -179,10 +183,19 @@ void write_loop_closure(const std::string& dir, const RunResult& r, const common
   io::write_file_atomically(dir + "/loops.json", loops_json(r).dump(2) + "\n");
   io::write_g2o(dir + "/pose_graph.g2o", r.pose_graph);
   write_map_pcd(dir + "/map_optimized.pcd", r.optimized_map_points);
-  if (ground_truth.empty() || r.optimized_trajectory.size() < 3) return;
+}
+
+// evaluation_optimized.json, and the same beside the causal one in evaluation.json's
+// "optimized" (the "evaluation.json reports both"); nothing when it cannot align.
+void write_optimized_evaluation(const std::string& dir, const RunResult& r, const common::Trajectory& ground_truth,
+                                const std::string& causal_json) {
+  if (r.optimized_trajectory.size() < 3) return;
   try {
-    io::write_file_atomically(dir + "/evaluation_optimized.json",
-                              eval::to_json(eval::evaluate(ground_truth, r.optimized_trajectory), false));
+    const std::string optimized = eval::to_json(eval::evaluate(ground_truth, r.optimized_trajectory), false);
+    io::write_file_atomically(dir + "/evaluation_optimized.json", optimized);
+    nlohmann::json both = nlohmann::json::parse(causal_json);
+    both["optimized"] = nlohmann::json::parse(optimized);
+    io::write_file_atomically(dir + "/evaluation.json", both.dump(2) + "\n");
   } catch (const eval::EvaluationError&) {
     // as for the causal trajectory: too few matched poses is said by the missing file
   }
@@ -206,7 +219,9 @@ RunArtifacts write_run_artifacts(const std::string& dir, const RunResult& r,
   }
   try {
     out.evaluation = eval::evaluate(ground_truth, r.trajectory);
-    io::write_file_atomically(dir + "/evaluation.json", eval::to_json(*out.evaluation, false));
+    const std::string causal = eval::to_json(*out.evaluation, false);
+    io::write_file_atomically(dir + "/evaluation.json", causal);
+    if (r.loop_closure) write_optimized_evaluation(dir, r, ground_truth, causal);
   } catch (const eval::EvaluationError& e) {
     out.no_evaluation = e.what();  // too few matched poses to align: said, not a failed run
   }

@@ -96,6 +96,7 @@ struct RunResult {
   std::vector<odometry::LoopRecord> loops;
   io::G2oGraph pose_graph;                  // keyframes at their odometry poses, every edge
   common::PointVector optimized_map_points;  // keyframe features at corrected poses
+  std::vector<double> loop_solve_ms;         // wall time of each pose-graph solve
   PerScanStats per_scan;
   std::map<std::string, odometry::StageTiming> stages;
   odometry::OdometryCounters counters;

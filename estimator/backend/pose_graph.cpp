@@ -32,12 +32,16 @@ RelativePoseFactor factor_of(const PoseGraphEdge& e) {
           sqrt_information(e.information)};
 }
 
-// The whitened squared residual of an edge at the given blocks (no loss).
-double chi2(const PoseGraphEdge& e, const std::vector<Block>& blocks) {
+// The whitened squared residual of an edge between its two nodes' blocks (no loss).
+double chi2(const PoseGraphEdge& e, const Block& from, const Block& to) {
   const RelativePoseFactor f = factor_of(e);
   Eigen::Matrix<double, 6, 1> r;
-  f(blocks[static_cast<std::size_t>(e.from)].data(), blocks[static_cast<std::size_t>(e.to)].data(), r.data());
+  f(from.data(), to.data(), r.data());
   return r.squaredNorm();
+}
+
+double chi2(const PoseGraphEdge& e, const std::vector<Block>& blocks) {
+  return chi2(e, blocks[static_cast<std::size_t>(e.from)], blocks[static_cast<std::size_t>(e.to)]);
 }
 
 struct SolveOutcome {
@@ -113,6 +117,11 @@ int PoseGraph::add_odometry(int from, int to, const Eigen::Isometry3d& T_from_to
 
 int PoseGraph::add_loop(int from, int to, const Eigen::Isometry3d& T_from_to, const common::Matrix6d& information) {
   return add_edge({from, to, T_from_to, information, true});
+}
+
+double PoseGraph::edge_chi2(int edge) const {
+  const PoseGraphEdge& e = edges_.at(static_cast<std::size_t>(edge));
+  return chi2(e, to_pose_block(poses_.at(static_cast<std::size_t>(e.from))), to_pose_block(poses_.at(static_cast<std::size_t>(e.to))));
 }
 
 void PoseGraph::add_gravity_prior(int node, const Eigen::Isometry3d& T_world_node_odometry, double sigma_rad) {

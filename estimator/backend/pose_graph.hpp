@@ -83,6 +83,9 @@ class PoseGraph {
   void add_gravity_prior(int node, const Eigen::Isometry3d& T_world_node_odometry, double sigma_rad);
 
   PoseGraphResult optimize();
+  // Edge's whitened squared residual at the current poses (no loss): how far a new loop is
+  // from what the graph already says.
+  double edge_chi2(int edge) const;
 
   std::size_t size() const { return poses_.size(); }
   const Eigen::Isometry3d& pose(int id) const { return poses_.at(static_cast<std::size_t>(id)); }

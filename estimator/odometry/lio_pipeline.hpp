@@ -103,6 +103,7 @@ class LioPipeline {
   const LoopClosure* loop_closure() const { return loop_closure_ ? &loop_closure_->drained() : nullptr; }
   // CPU time [ms] of the loop closure's thread so far.
   double loop_closure_cpu_ms() const { return loop_closure_ ? loop_closure_->cpu_ms() : 0.0; }
+  std::size_t loop_closure_backlog() const { return loop_closure_ ? loop_closure_->backlog() : 0; }
   // The loops accepted so far, without waiting for the loop closure's thread.
   std::vector<LoopEdge> loop_edges() const {
     return loop_closure_ ? loop_closure_->accepted_loops() : std::vector<LoopEdge>{};

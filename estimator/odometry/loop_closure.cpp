@@ -91,10 +91,13 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
   }
   places_.add(sc);
   if (!found.empty()) {
-    for (const auto& l : found)
-      graph_.add_loop(l.from, l.to, l.T_from_to, information(params_.loop_sigma_m, params_.loop_sigma_rad));
+    bool disagrees = params_.solve_min_chi2 <= 0.0;
+    for (const auto& l : found) {
+      const int e = graph_.add_loop(l.from, l.to, l.T_from_to, information(params_.loop_sigma_m, params_.loop_sigma_rad));
+      disagrees = disagrees || graph_.edge_chi2(e) > params_.solve_min_chi2;
+    }
     loops_.insert(loops_.end(), found.begin(), found.end());
-    solve();
+    if (disagrees) solve();
   }
   return found;
 }
@@ -176,10 +179,16 @@ common::PointVector LoopClosure::corrected_map(float leaf_m) const {
   return out;
 }
 
+void LoopClosure::solve_pending() {
+  if (loops_solved_ < loops_.size()) solve();
+}
+
 // The graph's loop edges are loops_, added in the same order, and its verdicts come sorted
 // by edge: the i-th verdict is loops_[i]'s.
 void LoopClosure::solve() {
   const backend::PoseGraphResult res = graph_.optimize();
+  solve_ms_.push_back(res.solve_ms);
+  loops_solved_ = loops_.size();
   for (std::size_t i = 0; i < loops_.size() && i < res.loops.size(); ++i) loops_[i].accepted = res.loops[i].accepted;
 }
 

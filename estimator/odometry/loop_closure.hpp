@@ -52,6 +52,11 @@ struct LoopClosureParams {
   // Without it, campus_loop's loops (all on the south street) tilted the rest of the walk by
   // 0.35 deg and raised the north street 1.1 m (docs/BENCHMARKS.md "Loop closure").
   double gravity_sigma_rad = 0.1 * M_PI / 180.0;
+  // A new loop re-solves the graph only when it disagrees with it: its chi2 at the current
+  // poses above this (0: every loop solves). An hour of laps round one courtyard finds a loop
+  // at nearly every keyframe, and a solve's cost grows with the graph; loops that agree
+  // change the answer by less than their noise and wait for the next solve.
+  double solve_min_chi2 = 6.0;
   backend::PoseGraphParams graph;
 
   template <class V>
@@ -69,6 +74,7 @@ struct LoopClosureParams {
     v.field("loop_sigma_m", loop_sigma_m, common::Limits<double>{1e-6, 100.0});
     v.field("loop_sigma_rad", loop_sigma_rad, common::Limits<double>{1e-8, 10.0});
     v.degrees("gravity_sigma_deg", gravity_sigma_rad, common::Limits<double>{0.0, 90.0});
+    v.field("solve_min_chi2", solve_min_chi2, common::Limits<double>{0.0, 1e12});
     v.section("graph", graph);
   }
 };
@@ -109,6 +115,11 @@ class LoopClosure {
   // the loops correct (world frame).
   common::PointVector corrected_map(float leaf_m) const;
   int candidates_tried() const { return candidates_tried_; }
+  // Solves the graph if loops were added since the last solve (they agreed with it and waited:
+  // solve_min_chi2); the end of a run calls it so that the answer has every loop.
+  void solve_pending();
+  int solves() const { return static_cast<int>(solve_ms_.size()); }
+  const std::vector<double>& solve_ms() const { return solve_ms_; }  // wall time of each solve
 
  private:
   struct Keyframe {
@@ -136,6 +147,8 @@ class LoopClosure {
   backend::PoseGraph graph_;
   std::vector<LoopRecord> loops_;
   int candidates_tried_ = 0;
+  std::vector<double> solve_ms_;
+  std::size_t loops_solved_ = 0;  // loops_ before this index took part in a solve
 };
 
 }  // namespace emvlio::odometry

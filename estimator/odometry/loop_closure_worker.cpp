@@ -37,16 +37,28 @@ void LoopClosureWorker::submit(common::Timestamp stamp, const Eigen::Isometry3d&
   work_cv_.notify_one();
 }
 
+// Once idle, the loops still waiting for a solve are solved here, on the caller's thread: the
+// worker sleeps and only the caller submits, so nothing else touches the loop closure.
 const LoopClosure& LoopClosureWorker::drained() const {
   std::unique_lock<std::mutex> lock(mutex_);
   idle_cv_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_; });
   if (error_) std::rethrow_exception(error_);
+  const ThreadCpuStopwatch cpu;
+  const int solves = loop_closure_->solves();
+  loop_closure_->solve_pending();
+  if (loop_closure_->solves() != solves) accepted_ = accepted_loop_edges(*loop_closure_);
+  cpu_ms_ += cpu.ms();
   return *loop_closure_;
 }
 
 double LoopClosureWorker::cpu_ms() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return cpu_ms_;
+}
+
+std::size_t LoopClosureWorker::backlog() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size() + (busy_ ? 1 : 0);
 }
 
 std::vector<LoopEdge> LoopClosureWorker::accepted_loops() const {

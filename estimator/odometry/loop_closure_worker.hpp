@@ -29,10 +29,13 @@ class LoopClosureWorker {
 
   void submit(common::Timestamp stamp, const Eigen::Isometry3d& T_world_imu, common::PointVector edges,
               common::PointVector planar);
-  // Waits until every submitted keyframe went through the loop closure, then gives it.
+  // Waits until every submitted keyframe is done, then solves the loops still waiting for a
+  // solve (LoopClosure::solve_pending).
   const LoopClosure& drained() const;
   // CPU time [ms] of the worker thread so far.
   double cpu_ms() const;
+  // Keyframes submitted and not yet done (the one in work included).
+  std::size_t backlog() const;
   // The loops accepted so far, without waiting (snapshots while the run goes on).
   std::vector<LoopEdge> accepted_loops() const;
 
@@ -51,8 +54,8 @@ class LoopClosureWorker {
   std::deque<Item> queue_;
   bool busy_ = false, stop_ = false;
   std::exception_ptr error_;
-  double cpu_ms_ = 0.0;
-  std::vector<LoopEdge> accepted_;
+  mutable double cpu_ms_ = 0.0;  // drained() adds the final solve's
+  mutable std::vector<LoopEdge> accepted_;
   std::thread thread_;  // last: started once the rest exists
 };
 

@@ -83,6 +83,8 @@ class Odometry {
   const LoopClosure* loop_closure() const { return lio_.loop_closure(); }
   // CPU time [ms] of the loop closure's thread so far.
   double loop_closure_cpu_ms() const { return lio_.loop_closure_cpu_ms(); }
+  // Keyframes handed to the loop closure's thread and not yet done (0 without it).
+  std::size_t loop_closure_backlog() const { return lio_.loop_closure_backlog(); }
   // CPU time [ms] of the visual frontend's worker threads so far (0 without cameras).
   double frontend_worker_cpu_ms() const { return visual_ ? visual_->worker_cpu_ms() : 0.0; }
   // Every map point (world frame), for map.pcd.

@@ -146,6 +146,26 @@ TEST(LoopClosure, TwoLapsAreClosedAndTheDriftUndone) {
   EXPECT_TRUE(lc.correct(w.stamps.back(), w.odometry.back()).isApprox(corrected.back(), 1e-9));
 }
 
+// A loop that agrees with the graph (chi2 at the current poses within solve_min_chi2) waits
+// for the next solve: the second lap's loops mostly agree once the first closed it, so far
+// fewer solves give the same corrected walk to within the loops' own noise.
+TEST(LoopClosure, LoopsThatAgreeWithTheGraphDoNotSolveItAgain) {
+  const auto blocks = town();
+  const Walk w = walk(2);
+  LoopClosureParams every = enabled();
+  every.solve_min_chi2 = 0.0;
+  const LoopClosure lazy = run(w, blocks), eager = run(w, blocks, every);
+  ASSERT_EQ(lazy.loops().size(), eager.loops().size());
+  std::vector<Eigen::Isometry3d> a, b;
+  for (std::size_t k = 0; k < lazy.keyframes(); ++k) a.push_back(lazy.corrected(k)), b.push_back(eager.corrected(k));
+  std::printf("solves %d (every loop: %d); mean error %.4f m (every loop: %.4f m), apart by %.4f m on average\n",
+              lazy.solves(), eager.solves(), mean_error(a, w.truth), mean_error(b, w.truth), mean_error(a, b));
+  EXPECT_EQ(eager.solves(), static_cast<int>(eager.loops().size()));
+  EXPECT_LT(lazy.solves(), eager.solves() / 2);
+  EXPECT_LT(mean_error(a, b), 0.02);
+  EXPECT_LT(mean_error(a, w.truth), mean_error(b, w.truth) + 0.02);
+}
+
 TEST(LoopClosure, OneLapWithoutARevisitClosesNothing) {
   const Walk w = walk(1);
   Walk short_walk;
@@ -181,7 +201,8 @@ TEST(LoopClosureWorker, GivesTheSameAnswerAsInLineAndPassesErrorsOn) {
     w.odometry.push_back(two.odometry[k]);
     w.stamps.push_back(two.stamps[k]);
   }
-  const LoopClosure in_line = run(w, blocks);
+  LoopClosure in_line = run(w, blocks);
+  in_line.solve_pending();  // as drained() does at the end
   LoopClosureWorker worker(std::make_unique<LoopClosure>(enabled(), registration::ScanMatchParams{}, map::MapParams{}, 0.2));
   std::mt19937 rng(1);  // the same observations as run()
   for (std::size_t k = 0; k < w.truth.size(); ++k) worker.submit(w.stamps[k], w.odometry[k], {}, observe(blocks, w.truth[k], rng));

@@ -85,14 +85,18 @@ def main(run, max_ate_ratio, max_end_error):
     assert n == m, 'trajectory_optimized.tum has %d lines, trajectory.tum %d' % (m, n)
     ev = json.load(open(run + '/evaluation.json'))['ape']['stats']['rmse']
     evo = json.load(open(run + '/evaluation_optimized.json'))['ape']['stats']['rmse']
+    both = json.load(open(run + '/evaluation.json'))
+    assert both['optimized']['ape']['stats']['rmse'] == evo, 'evaluation.json must report the optimized ATE too'
     stats = json.load(open(run + '/stats.json'))['loop_closure']
     assert stats['loops'] == len(loops['loops']) and stats['accepted'] == accepted, stats
+    assert 1 <= stats['solves'] <= len(loops['loops']) and stats['solve_ms_max'] >= stats['solve_ms_median'] > 0, stats
     keyframes = check_pose_graph(run, len(loops['loops']))
     end_lio = end_error(run + '/trajectory.tum', gt, at)
     end = end_error(run + '/trajectory_optimized.tum', gt, at)
     print('loops %d (%d accepted) over %d keyframes, worst accepted %.3f m / %.2f deg; ATE %.5f m, '
-          'optimized %.5f m (%.0f %%); end error %.3f m, optimized %.3f m'
-          % (len(loops['loops']), accepted, keyframes, worst_t, worst_r, ev, evo, 100 * evo / ev, end_lio, end))
+          'optimized %.5f m (%.0f %%); end error %.3f m, optimized %.3f m; %d solves, median %.1f ms, max %.1f ms'
+          % (len(loops['loops']), accepted, keyframes, worst_t, worst_r, ev, evo, 100 * evo / ev, end_lio, end,
+             stats['solves'], stats['solve_ms_median'], stats['solve_ms_max']))
     assert accepted >= 1, 'no loop accepted on a walk that revisits its start'
     if max_ate_ratio is not None:
         assert evo <= max_ate_ratio * ev, 'optimized ATE %.4f m is above %.2f x %.4f m' % (evo, max_ate_ratio, ev)

@@ -86,9 +86,10 @@ class SoakObserver : public runner::RunObserver {
     checkpoints.push_back(c);
     std::fprintf(stderr,
                  "bench soak: t %7.0f s  snapshot %7.3f ms  RSS %7.1f MB  heap %7.1f MB  sample %zu  poses %zu"
-                 "  keyframes %zu  map %zu pts %.1f MB  health %s\n",
+                 "  keyframes %zu  map %zu pts %.1f MB  loops %zu  loop closure CPU %.1f s, backlog %zu  health %s\n",
                  c.sensor_s, c.snapshot_ms, c.rss_mb, c.heap_mb, c.map_points, c.trajectory_poses, c.keyframes,
-                 c.footprint.map_points, c.footprint.map_bytes / 1048576.0, odometry::health_name(p.health));
+                 c.footprint.map_points, c.footprint.map_bytes / 1048576.0, snap->loops.size(),
+                 1e-3 * odo.loop_closure_cpu_ms(), odo.loop_closure_backlog(), odometry::health_name(p.health));
   }
   std::vector<Checkpoint> checkpoints;
   std::vector<ScanBatch> batches;
