@@ -1,6 +1,7 @@
 #include "runner/run_artifacts.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 #include <stdexcept>
 
@@ -140,7 +141,9 @@ std::string stats_to_json(const RunResult& r) {
     std::sort(ms.begin(), ms.end());
     j["loop_closure"] = {{"loops", r.loops.size()}, {"accepted", accepted}, {"solves", ms.size()},
                          {"solve_ms_median", ms.empty() ? 0.0 : ms[ms.size() / 2]},
-                         {"solve_ms_max", ms.empty() ? 0.0 : ms.back()}};
+                         {"solve_ms_max", ms.empty() ? 0.0 : ms.back()},
+                         {"solve_ms_total", std::accumulate(ms.begin(), ms.end(), 0.0)},
+                         {"search_ms_total", r.loop_search_ms}};
   }
   // Error handler "replace": an event that quotes foreign bytes never makes invalid JSON.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

@@ -97,6 +97,7 @@ void take_loop_closure(const odometry::LoopClosure& lc, double map_leaf_m, RunRe
   out.pose_graph = pose_graph_g2o(lc);
   out.optimized_map_points = lc.corrected_map(static_cast<float>(map_leaf_m));
   out.loop_solve_ms = lc.solve_ms();
+  out.loop_search_ms = lc.search_ms();
 }
 }  // namespace
 

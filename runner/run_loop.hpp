@@ -97,6 +97,7 @@ struct RunResult {
   io::G2oGraph pose_graph;                  // keyframes at their odometry poses, every edge
   common::PointVector optimized_map_points;  // keyframe features at corrected poses
   std::vector<double> loop_solve_ms;         // wall time of each pose-graph solve
+  double loop_search_ms = 0.0;               // wall time finding and verifying candidates
   PerScanStats per_scan;
   std::map<std::string, odometry::StageTiming> stages;
   odometry::OdometryCounters counters;

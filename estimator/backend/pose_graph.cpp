@@ -79,9 +79,9 @@ SolveOutcome solve(const std::vector<PoseGraphEdge>& edges, const std::vector<bo
   options.initial_trust_region_radius = 1e8;  // close to Gauss-Newton: odometry starts near the answer
   options.num_threads = 1;  // deterministic
   options.logging_type = ceres::SILENT;
-  options.function_tolerance = 1e-12;
+  options.function_tolerance = 1e-8;
   options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-8;
   SolveOutcome out;
   ceres::Solve(options, &problem, &out.summary);
   return out;

@@ -1,6 +1,7 @@
 #include "estimator/odometry/loop_closure.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "estimator/common/lie.hpp"
@@ -82,6 +83,7 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
   if (!params_.enabled) return {};
   const registration::ScanContext sc = registration::make_scan_context(levelled(T_world_imu, edges, planar), params_.scan_context);
   std::vector<LoopRecord> found;
+  const auto search_start = std::chrono::steady_clock::now();
   for (const Candidate& c : candidates(keyframes_.back(), sc)) {
     ++candidates_tried_;
     if (auto loop = verify(n, c)) {
@@ -89,6 +91,7 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
       break;  // one verified loop per keyframe is enough to correct it
     }
   }
+  search_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - search_start).count();
   places_.add(sc);
   if (!found.empty()) {
     bool disagrees = params_.solve_min_chi2 <= 0.0;

@@ -120,6 +120,7 @@ class LoopClosure {
   void solve_pending();
   int solves() const { return static_cast<int>(solve_ms_.size()); }
   const std::vector<double>& solve_ms() const { return solve_ms_; }  // wall time of each solve
+  double search_ms() const { return search_ms_; }  // wall time finding and verifying candidates
 
  private:
   struct Keyframe {
@@ -148,6 +149,7 @@ class LoopClosure {
   std::vector<LoopRecord> loops_;
   int candidates_tried_ = 0;
   std::vector<double> solve_ms_;
+  double search_ms_ = 0.0;
   std::size_t loops_solved_ = 0;  // loops_ before this index took part in a solve
 };
 
