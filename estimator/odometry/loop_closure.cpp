@@ -83,8 +83,10 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
   if (!params_.enabled) return {};
   const registration::ScanContext sc = registration::make_scan_context(levelled(T_world_imu, edges, planar), params_.scan_context);
   std::vector<LoopRecord> found;
+  const bool search = !last_search_ || seconds(stamp, *last_search_) >= params_.search_interval_s;
+  if (search) last_search_ = stamp;
   const auto search_start = std::chrono::steady_clock::now();
-  for (const Candidate& c : candidates(keyframes_.back(), sc)) {
+  for (const Candidate& c : search ? candidates(keyframes_.back(), sc) : std::vector<Candidate>{}) {
     ++candidates_tried_;
     if (auto loop = verify(n, c)) {
       found.push_back(*loop);

@@ -35,6 +35,11 @@ struct LoopClosureParams {
   registration::ScanContextParams scan_context;
   double radius_search_m = 5.0;     // LIO-SAM's historyKeyframeSearchRadius (15 m there)
   double min_time_gap_s = 30.0;     // a candidate is at least this much older
+  // A keyframe looks for a loop only this long after the last one that looked (LIO-SAM's
+  // loopClosureFrequency, 1 Hz): consecutive keyframes would find the same place, and the
+  // search and its verifying match are the loop closure's main cost (74 ms a keyframe on
+  // quad_medium, 13 % of a core at a walk's 1.8 keyframes/s).
+  double search_interval_s = 1.0;
   int submap_keyframes = 5;         // the candidate's neighbours either side form its map
   double max_rms_m = 0.1;           // the verifying match's fitness bound
   // A verified loop must agree with the graph: the correction it asks of the newest keyframe
@@ -65,6 +70,7 @@ struct LoopClosureParams {
     v.section("scan_context", scan_context);
     v.field("radius_search_m", radius_search_m, common::Limits<double>{0.0, 1000.0});
     v.field("min_time_gap_s", min_time_gap_s, common::Limits<double>{0.0, 1e6});
+    v.field("search_interval_s", search_interval_s, common::Limits<double>{0.0, 1e6});
     v.field("submap_keyframes", submap_keyframes, common::Limits<int>{0, 1000});
     v.field("max_rms_m", max_rms_m, common::Limits<double>{1e-4, 10.0});
     v.field("max_correction_m", max_correction_m, common::Limits<double>{0.0, 1e6});
@@ -150,6 +156,7 @@ class LoopClosure {
   int candidates_tried_ = 0;
   std::vector<double> solve_ms_;
   double search_ms_ = 0.0;
+  std::optional<common::Timestamp> last_search_;  // the newest keyframe that looked for a loop
   std::size_t loops_solved_ = 0;  // loops_ before this index took part in a solve
 };
 

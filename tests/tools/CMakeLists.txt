@@ -86,7 +86,7 @@ set_tests_properties(cli.run_with_loop_closure PROPERTIES LABELS integration TIM
 # campus_loop (1 km, issue #17's loop-closure scenario), LIO only with loop closure, on the
 # default rig and the VLP-16 layout: zero false loops (every accepted loop within 0.3 m / 2 deg
 # of the simulator's relative pose) on both. Default rig: the issue's end error <= 0.2 m, and
-# ATE <= 0.7 x the LIO's as a regression guard (measured 0.60; the issue asks 0.5, not met:
+# ATE <= 0.7 x the LIO's as a regression guard (measured 0.63; the issue asks 0.5, not met:
 # estimator/odometry/README.md "Loop closure"). VLP-16: the graph must not make ATE worse.
 foreach(_rig sim_default sim_vlp16)
   set(_out ${PROJECT_BINARY_DIR}/test_output/campus_loop_${_rig})
