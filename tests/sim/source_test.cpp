@@ -123,14 +123,15 @@ TEST(SimSimulation, RejectsFaultsOnUnknownSensorsOrOfTheWrongKind) {
 
 TEST(SimScenario, AllShippedScenariosLoadAndBuild) {
   const auto names = scenario_names();
-  for (const char* n : {"quad_medium", "quad_hard", "corridor", "open_field", "ci_quad",
-                        "ci_corridor", "ci_fast_turns", "ci_faults"})
+  for (const char* n : {"quad_medium", "quad_hard", "corridor", "open_field", "campus_loop", "ci_quad",
+                        "ci_corridor", "ci_fast_turns", "ci_faults", "ci_campus"})
     EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
   const auto rig = testing::default_rig();
   for (const auto& n : names) {
     const ScenarioParams s = load_scenario(n);
     EXPECT_EQ(s.name, n);
-    if (n.rfind("ci_", 0) == 0) EXPECT_LE(s.duration_s, 15.0) << n;
+    // ci_campus has to walk round a block to close its loop: issue #17 allows it 60 s.
+    if (n.rfind("ci_", 0) == 0) EXPECT_LE(s.duration_s, n == "ci_campus" ? 60.0 : 15.0) << n;
     else EXPECT_GE(s.duration_s, 60.0) << n;
     EXPECT_GT(build_world(s.world).triangle_count(), 10u) << n;
   }
