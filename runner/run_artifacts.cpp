@@ -188,19 +188,20 @@ void write_loop_closure(const std::string& dir, const RunResult& r, const common
   write_map_pcd(dir + "/map_optimized.pcd", r.optimized_map_points);
 }
 
-// evaluation_optimized.json, and the same beside the causal one in evaluation.json's
-// "optimized" (the "evaluation.json reports both"); nothing when it cannot align.
-void write_optimized_evaluation(const std::string& dir, const RunResult& r, const common::Trajectory& ground_truth,
-                                const std::string& causal_json) {
-  if (r.optimized_trajectory.size() < 3) return;
+// Writes evaluation_optimized.json and gives evaluation.json's text with the same beside the
+// causal one under "optimized" (the "evaluation.json reports both"); the causal text
+// alone when the optimized trajectory cannot be aligned.
+std::string with_optimized_evaluation(const std::string& dir, const RunResult& r, const common::Trajectory& ground_truth,
+                                      const std::string& causal_json) {
+  if (r.optimized_trajectory.size() < 3) return causal_json;
   try {
     const std::string optimized = eval::to_json(eval::evaluate(ground_truth, r.optimized_trajectory), false);
     io::write_file_atomically(dir + "/evaluation_optimized.json", optimized);
     nlohmann::json both = nlohmann::json::parse(causal_json);
     both["optimized"] = nlohmann::json::parse(optimized);
-    io::write_file_atomically(dir + "/evaluation.json", both.dump(2) + "\n");
+    return both.dump(2) + "\n";
   } catch (const eval::EvaluationError&) {
-    // as for the causal trajectory: too few matched poses is said by the missing file
+    return causal_json;  // as for the causal trajectory: too few matched poses is said by the missing file
   }
 }
 }  // namespace
@@ -223,8 +224,8 @@ RunArtifacts write_run_artifacts(const std::string& dir, const RunResult& r,
   try {
     out.evaluation = eval::evaluate(ground_truth, r.trajectory);
     const std::string causal = eval::to_json(*out.evaluation, false);
-    io::write_file_atomically(dir + "/evaluation.json", causal);
-    if (r.loop_closure) write_optimized_evaluation(dir, r, ground_truth, causal);
+    io::write_file_atomically(dir + "/evaluation.json",
+                              r.loop_closure ? with_optimized_evaluation(dir, r, ground_truth, causal) : causal);
   } catch (const eval::EvaluationError& e) {
     out.no_evaluation = e.what();  // too few matched poses to align: said, not a failed run
   }

@@ -77,11 +77,11 @@ class PoseGraph {
   int add_odometry(int from, int to, const Eigen::Isometry3d& T_from_to, const common::Matrix6d& information);
   int add_loop(int from, int to, const Eigen::Isometry3d& T_from_to, const common::Matrix6d& information);
 
-  // Optimizes every node but node 0 and writes the result into the poses.
   // Holds node's roll and pitch to T_world_node_odometry's within sigma_rad (yaw and position
   // free): GravityPriorFactor.
   void add_gravity_prior(int node, const Eigen::Isometry3d& T_world_node_odometry, double sigma_rad);
 
+  // Optimizes every node but node 0 and writes the result into the poses.
   PoseGraphResult optimize();
   // Edge's whitened squared residual at the current poses (no loss): how far a new loop is
   // from what the graph already says.

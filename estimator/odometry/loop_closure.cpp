@@ -83,17 +83,10 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
   if (!params_.enabled) return {};
   const registration::ScanContext sc = registration::make_scan_context(levelled(T_world_imu, edges, planar), params_.scan_context);
   std::vector<LoopRecord> found;
-  const bool search = !last_search_ || seconds(stamp, *last_search_) >= params_.search_interval_s;
-  if (search) last_search_ = stamp;
-  const auto search_start = std::chrono::steady_clock::now();
-  for (const Candidate& c : search ? candidates(keyframes_.back(), sc) : std::vector<Candidate>{}) {
-    ++candidates_tried_;
-    if (auto loop = verify(n, c)) {
-      found.push_back(*loop);
-      break;  // one verified loop per keyframe is enough to correct it
-    }
+  if (!last_search_ || seconds(stamp, *last_search_) >= params_.search_interval_s) {
+    last_search_ = stamp;
+    if (auto loop = first_verified_loop(n, sc)) found.push_back(*loop);
   }
-  search_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - search_start).count();
   places_.add(sc);
   if (!found.empty()) {
     bool disagrees = params_.solve_min_chi2 <= 0.0;
@@ -105,6 +98,19 @@ std::vector<LoopRecord> LoopClosure::add_keyframe(common::Timestamp stamp, const
     if (disagrees) solve();
   }
   return found;
+}
+
+// The first candidate of keyframe `newest` that verifies: one loop per keyframe is enough to
+// correct it.
+std::optional<LoopRecord> LoopClosure::first_verified_loop(std::size_t newest, const registration::ScanContext& sc) {
+  const auto start = std::chrono::steady_clock::now();
+  std::optional<LoopRecord> loop;
+  for (const Candidate& c : candidates(keyframes_[newest], sc)) {
+    ++candidates_tried_;
+    if ((loop = verify(newest, c))) break;
+  }
+  search_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return loop;
 }
 
 // Scan Context's best place, then the nearest older keyframe by corrected position; both
@@ -184,8 +190,10 @@ common::PointVector LoopClosure::corrected_map(float leaf_m) const {
   return out;
 }
 
-void LoopClosure::solve_pending() {
-  if (loops_solved_ < loops_.size()) solve();
+bool LoopClosure::solve_pending() {
+  if (loops_solved_ == loops_.size()) return false;
+  solve();
+  return true;
 }
 
 // The graph's loop edges are loops_, added in the same order, and its verdicts come sorted

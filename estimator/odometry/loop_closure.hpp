@@ -122,8 +122,9 @@ class LoopClosure {
   common::PointVector corrected_map(float leaf_m) const;
   int candidates_tried() const { return candidates_tried_; }
   // Solves the graph if loops were added since the last solve (they agreed with it and waited:
-  // solve_min_chi2); the end of a run calls it so that the answer has every loop.
-  void solve_pending();
+  // solve_min_chi2); the end of a run calls it so that the answer has every loop. True if it
+  // solved.
+  bool solve_pending();
   int solves() const { return static_cast<int>(solve_ms_.size()); }
   const std::vector<double>& solve_ms() const { return solve_ms_; }  // wall time of each solve
   double search_ms() const { return search_ms_; }  // wall time finding and verifying candidates
@@ -143,6 +144,7 @@ class LoopClosure {
   };
   std::vector<Candidate> candidates(const Keyframe& kf, const registration::ScanContext& sc) const;
   std::optional<LoopRecord> verify(std::size_t newest, const Candidate& c) const;
+  std::optional<LoopRecord> first_verified_loop(std::size_t newest, const registration::ScanContext& sc);
   void solve();
 
   LoopClosureParams params_;

@@ -44,9 +44,7 @@ const LoopClosure& LoopClosureWorker::drained() const {
   idle_cv_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_; });
   if (error_) std::rethrow_exception(error_);
   const ThreadCpuStopwatch cpu;
-  const int solves = loop_closure_->solves();
-  loop_closure_->solve_pending();
-  if (loop_closure_->solves() != solves) accepted_ = accepted_loop_edges(*loop_closure_);
+  if (loop_closure_->solve_pending()) accepted_ = accepted_loop_edges(*loop_closure_);
   cpu_ms_ += cpu.ms();
   return *loop_closure_;
 }

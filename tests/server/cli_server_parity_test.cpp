@@ -50,17 +50,6 @@ std::set<std::string> key_paths(const std::string& text) {
   return out;
 }
 
-// Submits a job and waits for it; the finished job's JSON.
-std::string run_job(httplib::Client& cli, const std::string& body) {
-  auto r = cli.Post("/api/jobs", body, "application/json");
-  EXPECT_EQ(r->status, 202) << r->body;
-  const std::string id = id_of(r->body);
-  EXPECT_TRUE(wait_for(cli, "/api/jobs/" + id, [](const std::string& b) {
-    return state_of(b) == "completed" || state_of(b) == "failed";
-  }, 600.0));
-  return cli.Get(("/api/jobs/" + id).c_str())->body;
-}
-
 std::string artifact(httplib::Client& cli, const std::string& job_json, const std::string& name) {
   const auto r = cli.Get(("/api/jobs/" + id_of(job_json) + "/" + name).c_str());
   EXPECT_EQ(r->status, 200) << name;

@@ -85,17 +85,11 @@ TEST(ServerEstimatorJob, LoopClosureJobCountsItsLoopsAndItsSnapshotDrawsThem) {
   auto run = [&](bool loops) {
     const std::string job = std::string(R"({"input": {"scenario": "ci_campus"}, "cameras": "none", "config": {"lio.loop_closure.enabled": )") +
                             (loops ? "true" : "false") + "}}";
-    auto r = cli.Post("/api/jobs", job, "application/json");
-    EXPECT_EQ(r->status, 202) << r->body;
-    const std::string id = id_of(r->body);
-    EXPECT_TRUE(wait_for(cli, "/api/jobs/" + id, [](const std::string& b) {
-      return state_of(b) == "completed" || state_of(b) == "failed";
-    }, 600.0));
-    const auto info = cli.Get(("/api/jobs/" + id).c_str());
-    EXPECT_EQ(state_of(info->body), "completed") << info->body;
-    const auto image = cli.Get(("/api/jobs/" + id + "/snapshot.png?view=top&width=640&height=480").c_str());
+    const std::string info = run_job(cli, job);
+    EXPECT_EQ(state_of(info), "completed") << info;
+    const auto image = cli.Get(("/api/jobs/" + id_of(info) + "/snapshot.png?view=top&width=640&height=480").c_str());
     EXPECT_EQ(image->status, 200);
-    return std::make_pair(loops_of(info->body), image->body);
+    return std::make_pair(loops_of(info), image->body);
   };
   const auto [loops_a, png_a] = run(true);
   const auto [loops_b, png_b] = run(true);

@@ -7,6 +7,17 @@
 
 namespace emvlio::server::testing {
 
+// Submits a job and waits for it; the finished job's JSON.
+inline std::string run_job(httplib::Client& cli, const std::string& body) {
+  auto r = cli.Post("/api/jobs", body, "application/json");
+  EXPECT_EQ(r->status, 202) << r->body;
+  const std::string id = id_of(r->body);
+  EXPECT_TRUE(wait_for(cli, "/api/jobs/" + id, [](const std::string& b) {
+    return state_of(b) == "completed" || state_of(b) == "failed";
+  }, 600.0));
+  return cli.Get(("/api/jobs/" + id).c_str())->body;
+}
+
 // config_dir: estimator.yaml, rigs/ and scenarios/ (default: the shipped config/); runner:
 // one wrapping the estimator's (default: EstimatorJobRunner itself).
 inline std::unique_ptr<ServerApp> start_estimator_server(const std::string& dir,
